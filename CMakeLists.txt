@@ -1,0 +1,45 @@
+cmake_minimum_required(VERSION 3.20)
+project(cgdem VERSION 0.1.0 LANGUAGES CXX)
+
+# cgdem: CFD coupled with coarse-grained DEM for gas-solid fluidized beds.
+# Layout and dependency direction (io -> engine -> mesh) follow the design notes in README.md.
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+
+option(CGDEM_BUILD_TESTS "Build the test suite" ON)
+option(CGDEM_BUILD_BENCH "Build the benchmarks in tests/bench" ON)
+option(CGDEM_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+
+find_package(TBB REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(VTK 9 REQUIRED COMPONENTS CommonCore CommonDataModel IOXML)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(GMSH REQUIRED)
+find_package(METIS REQUIRED)
+
+add_library(cgdem_warnings INTERFACE)
+target_compile_options(cgdem_warnings INTERFACE -Wall -Wextra)
+if(CGDEM_SANITIZE)
+  target_compile_options(cgdem_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
+  target_link_options(cgdem_warnings INTERFACE -fsanitize=address,undefined)
+endif()
+
+add_subdirectory(mesh)
+add_subdirectory(engine)
+add_subdirectory(io)
+
+if(CGDEM_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,15 @@
+# FindGMSH: the gmsh SDK (Debian: libgmsh-dev). Defines GMSH::GMSH.
+find_path(GMSH_INCLUDE_DIR gmsh.h)
+find_library(GMSH_LIBRARY NAMES gmsh)
+if(GMSH_INCLUDE_DIR AND EXISTS "${GMSH_INCLUDE_DIR}/gmsh.h")
+  file(STRINGS "${GMSH_INCLUDE_DIR}/gmsh.h" _gmsh_ver REGEX "#define GMSH_API_VERSION \"")
+  string(REGEX REPLACE ".*\"([0-9.]+)\".*" "\\1" GMSH_VERSION "${_gmsh_ver}")
+endif()
+include(FindPackageHandleStandardArgs)
+find_package_handle_standard_args(GMSH REQUIRED_VARS GMSH_LIBRARY GMSH_INCLUDE_DIR VERSION_VAR GMSH_VERSION)
+if(GMSH_FOUND AND NOT TARGET GMSH::GMSH)
+  add_library(GMSH::GMSH UNKNOWN IMPORTED)
+  set_target_properties(GMSH::GMSH PROPERTIES IMPORTED_LOCATION "${GMSH_LIBRARY}"
+    INTERFACE_INCLUDE_DIRECTORIES "${GMSH_INCLUDE_DIR}")
+endif()
+mark_as_advanced(GMSH_INCLUDE_DIR GMSH_LIBRARY)

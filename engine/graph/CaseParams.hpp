@@ -1,0 +1,111 @@
+#pragma once
+// Typed parameters of a case, one struct per config section (Lethe-style). io/Config fills them from
+// case.toml through the schema in io/ConfigSchema.cpp, which holds every key's default, validator and
+// help text; the engine only ever sees these structs. Optional sections are std::optional: an absent
+// section means the effect is off and its graph nodes and arrays do not exist.
+#include <array>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace cgdem {
+
+using Vector3 = std::array<double, 3>;
+
+struct MeshParams {
+    std::filesystem::path file;     // .geo (meshed at start-up) or .msh, relative to the case folder
+    double size = 0.0;              // target cell size for .geo meshing [m]; 0 = the .geo's own sizes
+    std::string elements = "auto";  // .geo meshing: "auto" (as the .geo says), "tet", "hex"
+    bool renumber = false;          // reorder cells for memory locality (RCM on the cell graph)
+};
+
+struct BoundaryParams {
+    std::string name;               // physical surface group name in the mesh
+    std::string type;               // velocity_inlet | mass_flow_inlet | pressure_outlet | wall | slip_wall
+    std::optional<Vector3> velocity;       // velocity_inlet: superficial velocity vector [m/s]
+    std::optional<double> normalVelocity;  // velocity_inlet: superficial velocity into the domain [m/s]
+    std::optional<double> massFlow;        // mass_flow_inlet [kg/s]
+    double pressure = 0.0;                 // pressure_outlet: gauge pressure [Pa]
+    int line = 0;                          // config line of the [boundary.<name>] table, for messages
+};
+
+struct GasParams {
+    double density = 1.184;         // [kg/m3]
+    double viscosity = 1.855e-5;    // dynamic [Pa s]
+    double dt = 5e-5;               // gas time step [s]
+    std::string turbulence = "laminar";
+    std::string momentumModel = "A";  // volume-averaging form, PHYSICS.md §1 (A | B)
+};
+
+struct ParticleParams {
+    double density = 2500.0;        // primary particle density [kg/m3]
+    double diameter = 0.0;          // primary diameter d0 [m] (monodisperse)
+    long long count = 0;            // number of primary particles represented (or parcels, see countOf)
+    std::string countOf = "particles"; // "particles" (divided by l^3) or "parcels"
+    std::string fill;               // e.g. "box [x0,y0,z0] [x1,y1,z1]" or "below 0.15"
+    std::string contact = "hertz_mindlin";
+    double youngsModulus = 1e7;     // [Pa]
+    double poissonRatio = 0.3;
+    double restitution = 0.9;
+    double friction = 0.3;          // sliding friction coefficient C_fs
+    double rollingFriction = 0.0;   // C_fr; 0 = no rolling-resistance node
+    std::string rollingModel = "cdt";
+    bool rotation = true;
+    unsigned seed = 1;
+};
+
+struct CoarseGrainingParams {
+    double scaleFactor = 1.0;               // l = d_parcel / d0
+    std::string contactScaling = "l3";      // l3 | l2 | restitution | restitution_l3
+    std::string timeStepBasis = "parcel";   // parcel (PBCG) | particle (CG)
+};
+
+struct CouplingParams {
+    std::string drag = "gidaspow";
+    std::string dragCorrection = "none";
+    std::string voidage = "centroid";
+    std::string smoothing = "none";
+    double clusterSize = 0.0;       // cell_clusters: cluster edge length [m] (0 = use clusterCells)
+    int clusterCells = 8;           // cell_clusters: cells per cluster when clusterSize = 0
+    double minVoidage = 0.35;       // clamp floor for the voidage
+};
+
+struct TimeParams {
+    double end = 1.0;               // simulated end time [s]
+    std::optional<double> demDt;    // explicit DEM step [s]; empty = "auto"
+    bool forceDt = false;
+};
+
+struct ProbeParams {
+    std::string name;
+    Vector3 point{};
+};
+
+struct PressureDropParams {
+    std::string name, from, to;
+};
+
+struct OutputParams {
+    double vtkInterval = 0.05;      // [s]; 0 = only the final state
+    double statisticsFrom = 0.0;    // start of the statistics window [s]
+    std::vector<ProbeParams> probes;
+    std::vector<PressureDropParams> pressureDrops;
+};
+
+struct CaseParams {
+    std::string name;                       // case name (folder name unless [case] name is given)
+    std::filesystem::path caseDir;          // folder of case.toml; relative paths resolve against it
+    std::filesystem::path configFile;
+    MeshParams mesh;
+    std::vector<BoundaryParams> boundaries;
+    std::optional<GasParams> gas;
+    std::optional<ParticleParams> particles;
+    CoarseGrainingParams coarseGraining;
+    CouplingParams coupling;
+    TimeParams time;
+    OutputParams output;
+};
+
+} // namespace cgdem

@@ -1,0 +1,21 @@
+include(GoogleTest)
+# One executable per test file (tests/<family>/<name>.cpp -> <family>_<name>), so adding a test needs no
+# edit here and one broken file does not stop the others from building.
+foreach(family unit verification stability)
+  file(GLOB _sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${family}/*.cpp)
+  foreach(src ${_sources})
+    get_filename_component(name ${src} NAME_WE)
+    set(target ${family}_${name})
+    add_executable(${target} ${src})
+    target_link_libraries(${target} PRIVATE cgdem_io cgdem_engine cgdem_mesh GTest::gtest_main GTest::gmock
+      ${VTK_LIBRARIES} cgdem_warnings)
+    target_compile_definitions(${target} PRIVATE
+      CGDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" CGDEM_BINARY="$<TARGET_FILE:cgdem>"
+      CGDEM_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp/${target}")
+    add_dependencies(${target} cgdem)
+    gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${family})
+  endforeach()
+endforeach()
+if(CGDEM_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

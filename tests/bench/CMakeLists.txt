@@ -1,0 +1,10 @@
+find_package(benchmark REQUIRED)
+# Benchmarks are built with the suite but never run by ctest: speed is reported, not asserted.
+file(GLOB _bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+foreach(src ${_bench_sources})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE cgdem_io cgdem_engine cgdem_mesh benchmark::benchmark cgdem_warnings)
+  target_compile_definitions(${name} PRIVATE CGDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
+endforeach()
