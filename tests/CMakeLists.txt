@@ -7,7 +7,7 @@ foreach(family unit verification stability)
     get_filename_component(name ${src} NAME_WE)
     set(target ${family}_${name})
     add_executable(${target} ${src})
-    target_link_libraries(${target} PRIVATE cgdem_io cgdem_engine cgdem_mesh GTest::gtest_main GTest::gmock
+    target_link_libraries(${target} PRIVATE cgdem_all GTest::gtest_main GTest::gmock
       ${VTK_LIBRARIES} cgdem_warnings)
     target_compile_definitions(${target} PRIVATE
       CGDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" CGDEM_BINARY="$<TARGET_FILE:cgdem>"

@@ -1,1 +1,0 @@
-#include "engine/graph/CaseParams.hpp"

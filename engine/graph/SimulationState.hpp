@@ -1,0 +1,43 @@
+#pragma once
+// The state one run owns: parameters, the mesh, and the subsystems that the scene's effects allocate on
+// demand (a subsystem that no effect asked for is never created: no gas arrays in a pure DEM run).
+#include <cstddef>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/graph/CaseParams.hpp"
+#include "mesh/Mesh.hpp"
+
+namespace cgdem::graph {
+
+struct SimulationState {
+    const CaseParams* params = nullptr;
+    std::shared_ptr<const mesh::Mesh> mesh;
+    double time = 0.0;      // simulated time [s]
+    long step = 0;          // completed coupling steps
+
+    // Each subsystem reports its heap bytes under a name ("mesh", "parcels", "gas", ...) for the summary.
+    struct MemoryReporter {
+        std::string name;
+        std::function<std::size_t()> bytes;
+    };
+    std::vector<MemoryReporter> memory;
+
+    // Subsystems are owned through type-erased holders so that this header needs no physics headers; the
+    // owning effect keeps a typed pointer. Destroyed in reverse order of creation.
+    template <class T, class... Args>
+    T& emplace(Args&&... args) {
+        auto owned = std::make_shared<T>(std::forward<Args>(args)...);
+        T& ref = *owned;
+        subsystems_.push_back(std::move(owned));
+        return ref;
+    }
+    ~SimulationState() { while (!subsystems_.empty()) subsystems_.pop_back(); }
+
+private:
+    std::vector<std::shared_ptr<void>> subsystems_;
+};
+
+} // namespace cgdem::graph

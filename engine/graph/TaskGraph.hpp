@@ -1,0 +1,49 @@
+#pragma once
+// A oneTBB flow graph built once from tasks and executed once per step (broadcast start node, one
+// continue_node per task, edges from the declared fields), with the wall time of every node accumulated.
+#include <chrono>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/graph/Task.hpp"
+
+namespace cgdem::graph {
+
+struct Edge {
+    int from, to;
+    std::string field;    // the field that orders the two tasks (first one found)
+};
+
+class TaskGraph {
+public:
+    // Throws std::invalid_argument naming the field and tasks when a read has no producer (and is not an
+    // input), a field has two writers, or the edges form a cycle.
+    static TaskGraph build(std::vector<Task> tasks, const std::vector<std::string>& inputs = {});
+
+    TaskGraph(TaskGraph&&) noexcept;
+    TaskGraph& operator=(TaskGraph&&) noexcept;
+    ~TaskGraph();
+
+    void run(const StepContext& context);
+
+    const std::vector<Task>& tasks() const { return tasks_; }
+    const std::vector<Edge>& edges() const { return edges_; }
+    // Tasks in a topological order (deterministic: ties broken by insertion order).
+    const std::vector<int>& order() const { return order_; }
+    // Accumulated wall time of each task [s], in task order, and how often each ran.
+    std::vector<double> taskSeconds() const;
+    std::vector<long> taskRuns() const;
+    std::string describe() const;   // nodes and edges as text
+    std::string dot() const;        // Graphviz
+
+private:
+    TaskGraph();
+    struct Flow;
+    std::vector<Task> tasks_;
+    std::vector<Edge> edges_;
+    std::vector<int> order_;
+    std::unique_ptr<Flow> flow_;
+};
+
+} // namespace cgdem::graph
