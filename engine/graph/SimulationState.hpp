@@ -2,8 +2,12 @@
 // The state one run owns: parameters, the mesh, and the subsystems that the scene's effects allocate on
 // demand (a subsystem that no effect asked for is never created: no gas arrays in a pure DEM run).
 #include <cstddef>
+#include <cstdint>
 #include <functional>
+#include <map>
 #include <memory>
+#include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -17,6 +21,25 @@ struct SimulationState {
     std::shared_ptr<const mesh::Mesh> mesh;
     double time = 0.0;      // simulated time [s]
     long step = 0;          // completed coupling steps
+
+    // Set by the DEM effects when they are built: the DEM time step they need [s]. The simulation derives
+    // the number of sub-steps per coupling step from it.
+    std::optional<double> demDt;
+
+    // What subsystems publish for output, so writers need no physics types. A field has either real or
+    // integer values: nCells x components (cell fields) or nParcels x components (parcel fields).
+    struct OutputField {
+        std::string name;
+        int components = 1;
+        std::function<std::span<const double>()> real;
+        std::function<std::span<const std::int64_t>()> integer;
+    };
+    std::vector<OutputField> cellFields;
+    std::vector<OutputField> parcelFields;
+    std::function<std::span<const double>()> parcelPositions;   // 3 per parcel; empty without parcels
+
+    // Scalars for summary.json and the log by dotted key ("parcels", "conservation.parcels_lost", ...).
+    std::map<std::string, std::function<double()>> summaryValues;
 
     // Each subsystem reports its heap bytes under a name ("mesh", "parcels", "gas", ...) for the summary.
     struct MemoryReporter {

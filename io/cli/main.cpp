@@ -1,1 +1,126 @@
-int main() { return 0; }
+// The cgdem command line (DESIGN.md "Command contract"): run, check, graph, mesh. Exit code 0 on
+// success, 1 on bad input (one line naming file:line / key / entity first), 2 on a run that became
+// unstable; every exception ends here as one of these, never as a crash.
+#include <CLI/CLI.hpp>
+
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+#include <tbb/global_control.h>
+
+#include "engine/graph/Simulation.hpp"
+#include "io/AtomicFile.hpp"
+#include "io/CaseMesh.hpp"
+#include "io/CaseRun.hpp"
+#include "io/Config.hpp"
+#include "io/MeshReport.hpp"
+#include "mesh/InputError.hpp"
+
+using namespace cgdem;
+
+namespace {
+
+void printCheck(const CaseParams& params, const graph::Simulation& simulation) {
+    const auto& mesh = *simulation.state().mesh;
+    const auto& stepping = simulation.stepping();
+    std::cout << fmt::format("case {} ({})\n", params.name, params.configFile.string());
+    std::cout << fmt::format("mesh {}: {} cells, {} faces ({} internal), volume {:.6g} m3\n", mesh.source, mesh.nCells(),
+                             mesh.nFaces(), mesh.nInternalFaces, mesh.totalVolume());
+    for (const auto& b : params.boundaries) {
+        const int p = mesh.findPatch(b.name);
+        std::cout << fmt::format("  boundary {:<12} {:<16} {} faces, {:.6g} m2\n", b.name, b.type, mesh.patches[p].size,
+                                 mesh.patchArea(p));
+    }
+    std::cout << fmt::format("time: end {:g} s, coupling step {:.6g} s", params.time.end, stepping.couplingDt);
+    if (stepping.demSubsteps > 0)
+        std::cout << fmt::format(", DEM step {:.6g} s ({} per coupling step)", stepping.demDt, stepping.demSubsteps);
+    std::cout << "\neffects (" << simulation.scene().effects.size() << "):\n";
+    for (const auto* e : simulation.scene().effects)
+        std::cout << fmt::format("  {:<26} {:<12} {}\n", e->name, graph::phaseName(e->phase), e->summary);
+    std::cout << fmt::format("graph: {} nodes{}\n", simulation.graph().outer().tasks().size(),
+                             simulation.graph().dem() ? fmt::format(" (+{} in the DEM sub-step graph)", simulation.graph().dem()->tasks().size()) : "");
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+    CLI::App app{"cgdem: CFD coupled with coarse-grained DEM for gas-solid fluidized beds"};
+    app.require_subcommand(1);
+    app.set_version_flag("--version", "cgdem 0.1.0");
+
+    std::string casePath;
+    std::vector<std::string> overrides;
+    io::RunOptions runOptions;
+    double end = 0.0;
+    std::string out;
+
+    auto* run = app.add_subcommand("run", "run a case: writes case.pvd, summary.json and the log into the output folder");
+    run->add_option("case", casePath, "case folder holding case.toml, or a .toml file")->required();
+    run->add_option("--threads", runOptions.threads, "worker threads (default: all)")->check(CLI::NonNegativeNumber);
+    run->add_option("--end", end, "simulated end time [s], overrides [time] end")->check(CLI::PositiveNumber);
+    run->add_option("--out", out, "output folder (default out/<case name>)");
+    run->add_option("--set", overrides, "override a config key: --set section.key=value (repeatable)");
+    run->add_flag("--quiet", runOptions.quiet, "no progress line and no profile table");
+
+    auto* check = app.add_subcommand("check", "validate config and mesh, print what would run");
+    check->add_option("case", casePath, "case folder or .toml")->required();
+    check->add_option("--set", overrides, "override a config key");
+
+    bool dot = false;
+    auto* graphCmd = app.add_subcommand("graph", "print the task graph of the scene");
+    graphCmd->add_option("case", casePath, "case folder or .toml")->required();
+    graphCmd->add_option("--set", overrides, "override a config key");
+    graphCmd->add_flag("--dot", dot, "Graphviz output");
+
+    io::MeshReportOptions meshOptions;
+    auto* meshCmd = app.add_subcommand("mesh", "mesh statistics and quality; writes mesh.vtu");
+    meshCmd->add_option("case", casePath, "case folder, .toml, .msh or .geo")->required();
+    meshCmd->add_option("--size", meshOptions.size, "target cell size for .geo meshing [m]")->check(CLI::PositiveNumber);
+    meshCmd->add_flag("--json", meshOptions.json, "print JSON instead of text");
+    meshCmd->add_option("--out", out, "folder for mesh.vtu (default out/<name>)");
+    meshCmd->add_option("--set", overrides, "override a config key");
+
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        return app.exit(e) == 0 ? 0 : 1;
+    }
+
+    try {
+        if (*run) {
+            if (end > 0.0) runOptions.endTime = end;
+            runOptions.outDir = out;
+            const CaseParams params = io::loadConfig(casePath, overrides);
+            const io::RunResult result = io::runCase(params, runOptions);
+            if (!runOptions.quiet) std::cout << "output in " << result.outDir.string() << "\n";
+        } else if (*check || *graphCmd) {
+            const CaseParams params = io::loadConfig(casePath, overrides);
+            graph::Simulation simulation(params, io::loadCaseMesh(params));
+            if (*check) printCheck(params, simulation);
+            else std::cout << (dot ? simulation.graph().dot() : simulation.graph().describe());
+        } else if (*meshCmd) {
+            meshOptions.outDir = out;
+            meshOptions.overrides = overrides;
+            io::reportMesh(casePath, meshOptions, std::cout);
+        }
+    } catch (const InputError& e) {
+        std::cerr << "error: " << e.what() << "\n";
+        return 1;
+    } catch (const InstabilityError& e) {
+        std::cerr << "unstable: " << e.what() << "\n";
+        return 2;
+    } catch (const io::OutputError& e) {
+        std::cerr << "error: " << e.what() << "\n";
+        return 1;
+    } catch (const std::invalid_argument& e) {
+        // Graph construction and scene errors (a field without producer, nothing to simulate).
+        std::cerr << "error: " << e.what() << "\n";
+        return 1;
+    } catch (const std::exception& e) {
+        std::cerr << "internal error: " << e.what() << "\n";
+        return 1;
+    }
+    return 0;
+}

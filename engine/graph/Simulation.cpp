@@ -1,0 +1,52 @@
+#include "engine/graph/Simulation.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace cgdem::graph {
+
+TimeStepping chooseTimeStepping(const CaseParams& params, std::optional<double> demDt) {
+    TimeStepping t;
+    if (params.gas) {
+        t.couplingDt = params.gas->dt;
+        if (demDt) {
+            // The DEM step must divide the gas step: round the sub-step count up, never lengthen dt_dem.
+            t.demSubsteps = std::max(1, static_cast<int>(std::ceil(t.couplingDt / *demDt * (1.0 - 1e-12))));
+            t.demDt = t.couplingDt / t.demSubsteps;
+        }
+    } else if (demDt) {
+        t.demSubsteps = std::max(1, static_cast<int>(std::floor(kPureDemCouplingStep / *demDt)));
+        t.demDt = *demDt;
+        t.couplingDt = t.demDt * t.demSubsteps;
+    } else {
+        throw std::invalid_argument("nothing to simulate: the case has neither [gas] nor [particles]");
+    }
+    return t;
+}
+
+Simulation::Simulation(const CaseParams& params, std::shared_ptr<const mesh::Mesh> mesh, const EffectRegistry& registry)
+    : params_(params), scene_(Scene::fromParams(params, registry)) {
+    state_.params = &params_;
+    state_.mesh = std::move(mesh);
+    state_.memory.push_back({"mesh", [m = state_.mesh] { return m ? m->memoryBytes() : std::size_t(0); }});
+    graph_ = StepGraph::build(scene_, params_, state_);
+    stepping_ = chooseTimeStepping(params_, state_.demDt);
+    graph_.setDemSubsteps(std::max(1, stepping_.demSubsteps));
+}
+
+void Simulation::run(double endTime, const std::function<void(const StepContext&)>& afterStep) {
+    // Steps are counted, not accumulated, so that the end time is hit without round-off drift.
+    const long lastStep = static_cast<long>(std::llround(endTime / stepping_.couplingDt));
+    while (state_.step < lastStep) {
+        StepContext context;
+        context.step = state_.step;
+        context.time = state_.step * stepping_.couplingDt;
+        context.dt = stepping_.couplingDt;
+        graph_.step(context);
+        ++state_.step;
+        state_.time = state_.step * stepping_.couplingDt;
+        if (afterStep) afterStep(context);
+    }
+}
+
+} // namespace cgdem::graph
