@@ -64,18 +64,17 @@ public:
         const MinimumBytes minimum = minimumBytes(version4, summary.binary);
 
         const Section& nodes = require(sections, "Nodes");
-        const Section& elements = require(sections, "Elements");
         const std::vector<std::uint64_t> nodeHeader = readCounts(nodes, version4 ? 4 : 1, summary.binary && version4);
+        summary.nodes = version4 ? nodeHeader[1] : nodeHeader[0];
+        checkCount(nodes, "nodes", summary.nodes, minimum.node);
+        if (version4) checkCount(nodes, "entity blocks", nodeHeader[0], minimum.node);
+
+        const Section& elements = require(sections, "Elements");
         const std::vector<std::uint64_t> elementHeader =
             readCounts(elements, version4 ? 4 : 1, summary.binary && version4);
-        summary.nodes = version4 ? nodeHeader[1] : nodeHeader[0];
         summary.elements = version4 ? elementHeader[1] : elementHeader[0];
-        checkCount(nodes, "nodes", summary.nodes, minimum.node);
         checkCount(elements, "elements", summary.elements, minimum.element);
-        if (version4) {
-            checkCount(nodes, "entity blocks", nodeHeader[0], minimum.node);
-            checkCount(elements, "entity blocks", elementHeader[0], minimum.element);
-        }
+        if (version4) checkCount(elements, "entity blocks", elementHeader[0], minimum.element);
         for (const Section& section : sections) {
             if (section.name == "Entities" && version4) {
                 const auto counts = readCounts(section, 4, summary.binary);
