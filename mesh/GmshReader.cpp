@@ -79,13 +79,27 @@ public:
 
         const std::lock_guard<std::mutex> lock(gmshMutex());
         const GmshSession session;
-        if (options_.threads > 0) gmsh::option::setNumber("General.NumThreads", options_.threads);
+        if (options_.threads > 0) setOption("General.NumThreads", options_.threads);
         if (extension == ".msh") {
             call("read the mesh", [&] { gmsh::open(name_); });
         } else {
             meshGeometry();
         }
-        return extract();
+        RawMesh mesh = extract();
+        if (options_.elements == "tet") {
+            for (Index cell = 0; cell < mesh.nCells(); ++cell)
+                if (mesh.cellTypes[cell] != CellType::Tetra)
+                    fail(fmt::format("elements = \"tet\" was asked for, but element {} is a {} (the .geo extrudes "
+                                     "in layers or recombines, and does not declare {})",
+                                     mesh.cellTags[cell], cellTypeName(mesh.cellTypes[cell]), hexahedraParameter));
+        }
+        if (options_.elements == "hex" &&
+            std::find(mesh.cellTypes.begin(), mesh.cellTypes.end(), CellType::Hexa) == mesh.cellTypes.end())
+            fail(fmt::format("elements = \"hex\" was asked for, but gmsh made no hexahedra (its 3-D recombination "
+                             "left {} cells without one); declare {} in the .geo and mesh it structured or "
+                             "extruded in layers",
+                             mesh.nCells(), hexahedraParameter));
+        return mesh;
     }
 
 private:
@@ -109,6 +123,10 @@ private:
         gmsh::logger::getLastError(last);
         if (message.empty()) message = last;
         if (!message.empty()) fail(fmt::format("gmsh could not {}: {}", step, message));
+    }
+
+    void setOption(const std::string& option, double value) {
+        call("set an option", [&] { gmsh::option::setNumber(option, value); });
     }
 
     bool declares(const std::string& parameter) {
@@ -138,13 +156,13 @@ private:
                 gmsh::open(name_);
             });
         }
-        if (options_.size > 0.0 && !declaresSize) gmsh::option::setNumber("Mesh.MeshSizeMax", options_.size);
+        if (options_.size > 0.0 && !declaresSize) setOption("Mesh.MeshSizeMax", options_.size);
         if (options_.elements == "hex" && !declaresHexahedra) {
-            gmsh::option::setNumber("Mesh.RecombineAll", 1);
-            gmsh::option::setNumber("Mesh.Recombination3DAll", 1);
+            setOption("Mesh.RecombineAll", 1);
+            setOption("Mesh.Recombine3DAll", 1);
         } else if (options_.elements == "tet" && !declaresHexahedra) {
-            gmsh::option::setNumber("Mesh.RecombineAll", 0);
-            gmsh::option::setNumber("Mesh.Recombination3DAll", 0);
+            setOption("Mesh.RecombineAll", 0);
+            setOption("Mesh.Recombine3DAll", 0);
             call("remove the meshing constraints", [] { gmsh::model::mesh::removeConstraints(); });
         }
         call("mesh the geometry", [] { gmsh::model::mesh::generate(3); });

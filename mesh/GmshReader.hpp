@@ -8,9 +8,11 @@
 //                         transfinite or layered curves keep their own counts).
 //   Parameters/hexahedra  1 structured / hex-dominant, 0 tetrahedra; elements = "hex" / "tet" set it. A
 //                         .geo that does not declare it gets, for "hex", Mesh.RecombineAll and
-//                         Mesh.Recombination3DAll (gmsh's hex-dominant recombination), and for "tet" its
+//                         Mesh.Recombine3DAll (gmsh 4.8's name of its 3-D recombination), and for "tet" its
 //                         transfinite and recombine constraints removed (a layered extrusion still makes
-//                         prisms or hexahedra: that is refused).
+//                         prisms or hexahedra: that is refused). gmsh 4.8's 3-D recombination turns an
+//                         unstructured box into tetrahedra only; a "hex" request that yields no hexahedron
+//                         is refused rather than silently returning tetrahedra.
 // size and elements apply to .geo files only; a .msh file is read as it is.
 //
 // The RawMesh holds the linear volume cells (4-node tetrahedra, 8-node hexahedra, 6-node prisms, 5-node

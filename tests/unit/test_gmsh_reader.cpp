@@ -307,7 +307,7 @@ TEST(GmshReader, RefusesBadMeshes) {
                   "$Nodes");
     expectRefused(writeFile("undefined_node.msh",
                             format22 + unitTetNodes + "$Elements\n1\n1 4 2 1 1 1 2 3 9\n$EndElements\n"),
-                  "node index 9");
+                  "Wrong node index 9");
     expectRefused(writeFile("nan.msh", format22 + "$Nodes\n4\n1 0 0 0\n2 1 0 0\n3 0 1 0\n4 0 0 nan\n$EndNodes\n"
                                                   "$Elements\n1\n1 4 2 1 1 1 2 3 4\n$EndElements\n"),
                   "node 4 has a non-finite coordinate (0, 0, nan)");
@@ -358,4 +358,62 @@ TEST(GmshReader, ReadsAgainAfterAFailure) {
     EXPECT_EQ(mesh.nCells(), 1);
     EXPECT_EQ(mesh.points.size(), 4u);
     EXPECT_NEAR(tetVolume(mesh, 0), 1.0 / 6.0, 1e-15);
+}
+
+TEST(GmshReader, GeometryWithoutParameters) {
+    // A plain box that declares neither Parameters/size nor Parameters/hexahedra: size caps the element
+    // size (Mesh.MeshSizeMax), "tet" works, "hex" cannot be honoured and is refused.
+    const fs::path box = writeFile("plain_box.geo", R"(SetFactory("Built-in");
+Point(1) = {0, 0, 0, 0.1};
+e[] = Extrude{0.1, 0, 0}{ Point{1}; };
+b[] = Extrude{0, 0.1, 0}{ Line{e[1]}; };
+c[] = Extrude{0, 0, 0.3}{ Surface{b[1]}; };
+Physical Surface("inlet") = {b[1]};
+Physical Surface("outlet") = {c[0]};
+Physical Surface("walls") = {c[2], c[3], c[4], c[5]};
+Physical Volume("bed") = {c[1]};
+)");
+    const RawMesh coarse = readGmsh(box, {.size = 0.05, .elements = "tet"});
+    const RawMesh fine = readGmsh(box, {.size = 0.025, .elements = "tet"});
+    // Halving the edge length multiplies the tetrahedron count by about 8; demand at least 4.
+    EXPECT_GT(fine.nCells(), 4 * coarse.nCells());
+    double volume = 0.0;
+    for (Index cell = 0; cell < fine.nCells(); ++cell) volume += tetVolume(fine, cell);
+    EXPECT_NEAR(volume, 0.1 * 0.1 * 0.3, 1e-12);
+    expectRefused(box, "gmsh made no hexahedra", {.size = 0.05, .elements = "hex"});
+
+    const fs::path layered = writeFile("layered.geo", R"(SetFactory("Built-in");
+Point(1) = {0, 0, 0, 0.05};
+e[] = Extrude{0.1, 0, 0}{ Point{1}; Layers{2}; };
+b[] = Extrude{0, 0.1, 0}{ Line{e[1]}; Layers{2}; Recombine; };
+c[] = Extrude{0, 0, 0.3}{ Surface{b[1]}; Layers{6}; Recombine; };
+Physical Volume("bed") = {c[1]};
+)");
+    EXPECT_EQ(readGmsh(layered).nCells(), 2 * 2 * 6);
+    expectRefused(layered, "is a hexahedron", {.elements = "tet"});
+}
+
+TEST(GmshReader, RefusesTruncatedBinaryAndVersion4Errors) {
+    // A binary 4.1 file cut in half: the pre-scan finds a section without its end marker.
+    gmsh::initialize(0, nullptr, false);
+    gmsh::option::setNumber("General.Terminal", 0);
+    gmsh::onelab::setNumber("Parameters/size", {0.05});
+    gmsh::open(rectBed.string());
+    gmsh::model::mesh::generate(3);
+    gmsh::option::setNumber("Mesh.MshFileVersion", 4.1);
+    gmsh::option::setNumber("Mesh.Binary", 1);
+    const fs::path whole = scratch() / "whole_binary.msh";
+    gmsh::write(whole.string());
+    gmsh::finalize();
+    std::ifstream in(whole, std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    ASSERT_GT(bytes.size(), 1000u);
+    expectRefused(writeFile("half_binary.msh", bytes.substr(0, bytes.size() / 2)), "truncated file");
+
+    // Version 4.1 ASCII with an element that names an undefined node.
+    expectRefused(writeFile("undefined_node_v41.msh", "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n"
+                                                      "$Nodes\n1 4 1 4\n3 1 0 4\n1\n2\n3\n4\n0 0 0\n1 0 0\n0 1 0\n"
+                                                      "0 0 1\n$EndNodes\n$Elements\n1 1 1 1\n3 1 4 1\n1 1 2 3 7\n"
+                                                      "$EndElements\n"),
+                  "Unknown node 7 in element 1");
 }
