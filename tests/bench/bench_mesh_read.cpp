@@ -1,0 +1,72 @@
+// Timed run (not Google Benchmark: one cold read per process is the quantity): read a ~1 M-cell
+// tetrahedral .msh through the gmsh API, build the finite-volume addressing and geometry, and print
+// seconds per phase and peak memory. Run once per thread count, each in its own process, so the peak
+// resident size belongs to that run:
+//   build/bench/bench_mesh_read --threads 1   and   --threads 2
+// The .msh is generated once from cases/rect_bed/rect_bed.geo (tetrahedra, --size, default 4.6 mm ≈ 1 M
+// cells) into --cache (default build/bench/cache) and reused.
+#include <sys/resource.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+
+#include <tbb/global_control.h>
+
+#include "mesh/GmshReader.hpp"
+#include "mesh/MeshBuilder.hpp"
+#include "mesh/MeshQuality.hpp"
+
+namespace {
+double peakMegabytes() {
+    rusage usage{};
+    getrusage(RUSAGE_SELF, &usage);
+    return usage.ru_maxrss / 1024.0;
+}
+double secondsSince(std::chrono::steady_clock::time_point t) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+} // namespace
+
+int main(int argc, char** argv) {
+    int threads = 2;
+    double size = 0.0046;
+    std::filesystem::path cache = std::filesystem::path(CGDEM_SOURCE_DIR) / "build" / "bench" / "cache";
+    for (int i = 1; i + 1 < argc; i += 2) {
+        const std::string key = argv[i];
+        if (key == "--threads") threads = std::atoi(argv[i + 1]);
+        else if (key == "--size") size = std::atof(argv[i + 1]);
+        else if (key == "--cache") cache = argv[i + 1];
+        else { std::fprintf(stderr, "unknown option %s\n", key.c_str()); return 1; }
+    }
+    std::filesystem::create_directories(cache);
+    const auto msh = cache / ("rect_bed_tet_" + std::to_string(static_cast<int>(size * 1e5)) + ".msh");
+    if (!std::filesystem::exists(msh)) {
+        std::printf("generating %s (once) ...\n", msh.string().c_str());
+        std::string command = "gmsh -3 -format msh41 -bin -setnumber Parameters/hexahedra 0 -setnumber Parameters/size " +
+                              std::to_string(size) + " " + (std::filesystem::path(CGDEM_SOURCE_DIR) / "cases/rect_bed/rect_bed.geo").string() +
+                              " -o " + msh.string() + " > /dev/null";
+        if (std::system(command.c_str()) != 0) { std::fprintf(stderr, "gmsh failed (is the gmsh binary installed?)\n"); return 1; }
+    }
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+    const double baseline = peakMegabytes();
+    auto t0 = std::chrono::steady_clock::now();
+    const cgdem::mesh::RawMesh raw = cgdem::mesh::readGmsh(msh);
+    const double readSeconds = secondsSince(t0);
+    t0 = std::chrono::steady_clock::now();
+    const cgdem::mesh::Mesh mesh = cgdem::mesh::buildMesh(raw);
+    const double buildSeconds = secondsSince(t0);
+    t0 = std::chrono::steady_clock::now();
+    const cgdem::mesh::MeshQuality quality = cgdem::mesh::computeQuality(mesh);
+    const double qualitySeconds = secondsSince(t0);
+    std::printf("threads %d: %d cells, %d faces\n", threads, mesh.nCells(), mesh.nFaces());
+    std::printf("  read (gmsh API) %.2f s, addressing + geometry %.2f s, quality %.2f s, total %.2f s\n", readSeconds,
+                buildSeconds, qualitySeconds, readSeconds + buildSeconds + qualitySeconds);
+    std::printf("  Mesh arrays %.0f B per cell; peak resident %.0f MB (%.0f B per cell above the %.0f MB baseline)\n",
+                double(mesh.memoryBytes()) / mesh.nCells(), peakMegabytes(),
+                (peakMegabytes() - baseline) * 1048576.0 / mesh.nCells(), baseline);
+    std::printf("  max non-orthogonality %.1f deg\n", quality.maxNonOrthogonality);
+    return 0;
+}
