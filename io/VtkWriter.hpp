@@ -1,0 +1,35 @@
+#pragma once
+// VTK XML output for ParaView: gas cells as .vtu (vtkXMLUnstructuredGridWriter) and parcels as .vtp
+// (vtkXMLPolyDataWriter), binary appended data compressed with ZLib. VTK stays an implementation detail:
+// callers hand over non-owning views of their arrays, so engine code never includes a VTK header.
+// Both files are written atomically (io/AtomicFile.hpp) and failures throw OutputError.
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "mesh/Mesh.hpp"
+
+namespace cgdem::io {
+
+// A named array with one value (components = 1) or one 3-vector (components = 3) per cell or per point,
+// stored entity by entity (x0 y0 z0 x1 y1 z1 ...). Real fields are written as Float64, cluster or
+// partition ids as Int32 and parcel ids as Int64, so the file holds exactly what the solver holds.
+struct FieldView {
+    std::string name;
+    int components = 1;
+    std::variant<const double*, const std::int32_t*, const std::int64_t*> values;
+};
+using CellField = FieldView;    // nCells * components values
+using PointField = FieldView;   // nPositions * components values
+
+// Writes the mesh points and cells (VTK_TETRA, VTK_HEXAHEDRON, VTK_WEDGE, VTK_PYRAMID; gmsh's prism node
+// order is converted to VTK's wedge order) with the given cell data.
+void writeCellsVtu(const std::filesystem::path& path, const mesh::Mesh& mesh, const std::vector<CellField>& fields);
+
+// Writes parcels as one vertex cell each at `positions`, with the given point data.
+void writeParcelsVtp(const std::filesystem::path& path, const std::vector<mesh::Vec3>& positions,
+                     const std::vector<PointField>& fields);
+
+} // namespace cgdem::io
