@@ -11,6 +11,7 @@
 #include <vtkCellType.h>
 #include <vtkDoubleArray.h>
 #include <vtkErrorCode.h>
+#include <vtkExecutive.h>
 #include <vtkIdTypeArray.h>
 #include <vtkPointData.h>
 #include <vtkPoints.h>
@@ -113,13 +114,16 @@ void writeAtomicallyWithVtk(const std::filesystem::path& path, vtkDataObject& da
         writer->EncodeAppendedDataOff();   // raw binary, not base64: smaller and exact
         writer->SetCompressorTypeToZLib();
         writer->SetHeaderTypeToUInt64();   // block sizes beyond 4 GiB for large parcel counts
+        // The pipeline reports a generic "returned failure for request" on the executive; the writer's own
+        // message and error code say what went wrong, so the executive's is captured only to keep it quiet.
+        const auto pipelineErrors = VtkErrorCapture::attachTo(writer->GetExecutive());
         if (writer->Write() != 1 || writer->GetErrorCode() != vtkErrorCode::NoError) {
-            const unsigned long code = writer->GetErrorCode();
-            throw OutputError(fmt::format("{}: VTK could not write the file: {}{}", path.string(),
-                                          errors->hasError() ? errors->message() : "unknown error",
-                                          code != vtkErrorCode::NoError
-                                              ? fmt::format(" ({})", vtkErrorCode::GetStringFromErrorCode(code))
-                                              : ""));
+            std::string message = fmt::format("{}: VTK could not write the file", path.string());
+            if (errors->hasError()) message += ": " + errors->message();
+            // VTK stores errno as the error code for system errors (vtkErrorCode::GetLastSystemError).
+            if (const unsigned long code = writer->GetErrorCode(); code != vtkErrorCode::NoError)
+                message += fmt::format(": {}", vtkErrorCode::GetStringFromErrorCode(code));
+            throw OutputError(message);
         }
     });
 }
