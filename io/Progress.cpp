@@ -33,8 +33,9 @@ std::string formatDuration(double seconds) {
 }
 
 std::string formatRate(double perSecond) {
-    if (perSecond >= 1e6) return fmt::format("{:.3g}M", perSecond / 1e6);
-    if (perSecond >= 1e4) return fmt::format("{:.3g}k", perSecond / 1e3);
+    if (perSecond >= 1e6) return fmt::format("{:.2f}M", perSecond / 1e6);
+    if (perSecond >= 1e4) return fmt::format("{:.1f}k", perSecond / 1e3);
+    if (perSecond >= 100) return fmt::format("{:.0f}", perSecond);
     return fmt::format("{:.3g}", perSecond);
 }
 
