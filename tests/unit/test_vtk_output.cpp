@@ -190,10 +190,14 @@ TEST(VtuWriter, RoundTripPointsCellsAndFieldsExactly) {
         const vtkIdType* ids = nullptr;
         grid->GetCellPoints(cell, count, ids);
         ASSERT_EQ(count, mesh.cellPointOffsets[cell + 1] - mesh.cellPointOffsets[cell]);
-        // Same point set (the order is checked through the volumes below).
         std::vector<vtkIdType> written(ids, ids + count);
         std::vector<vtkIdType> original(mesh.cellPoints.begin() + mesh.cellPointOffsets[cell],
                                         mesh.cellPoints.begin() + mesh.cellPointOffsets[cell + 1]);
+        // gmsh and VTK agree on tetra, hexahedron and pyramid node order; the prism's order is proven
+        // through VTK's volumes and faces below.
+        if (mesh.cellTypes[cell] != CellType::Prism) {
+            EXPECT_EQ(written, original) << "cell " << cell;
+        }
         std::sort(written.begin(), written.end());
         std::sort(original.begin(), original.end());
         EXPECT_EQ(written, original) << "cell " << cell;
