@@ -19,6 +19,8 @@ struct MeshParams {
     double size = 0.0;              // target cell size for .geo meshing [m]; 0 = the .geo's own sizes
     std::string elements = "auto";  // .geo meshing: "auto" (as the .geo says), "tet", "hex"
     bool renumber = false;          // reorder cells for memory locality (RCM on the cell graph)
+
+    friend bool operator==(const MeshParams&, const MeshParams&) = default;
 };
 
 struct BoundaryParams {
@@ -29,6 +31,8 @@ struct BoundaryParams {
     std::optional<double> massFlow;        // mass_flow_inlet [kg/s]
     double pressure = 0.0;                 // pressure_outlet: gauge pressure [Pa]
     int line = 0;                          // config line of the [boundary.<name>] table, for messages
+
+    friend bool operator==(const BoundaryParams&, const BoundaryParams&) = default;
 };
 
 struct GasParams {
@@ -37,6 +41,8 @@ struct GasParams {
     double dt = 5e-5;               // gas time step [s]
     std::string turbulence = "laminar";
     std::string momentumModel = "A";  // volume-averaging form, PHYSICS.md §1 (A | B)
+
+    friend bool operator==(const GasParams&, const GasParams&) = default;
 };
 
 struct ParticleParams {
@@ -53,13 +59,29 @@ struct ParticleParams {
     double rollingFriction = 0.0;   // C_fr; 0 = no rolling-resistance node
     std::string rollingModel = "cdt";
     bool rotation = true;
+    double characteristicVelocity = 0.0; // linear_spring_dashpot: V_c for k_n (PHYSICS.md §4) [m/s]
     unsigned seed = 1;
+
+    friend bool operator==(const ParticleParams&, const ParticleParams&) = default;
 };
 
 struct CoarseGrainingParams {
     double scaleFactor = 1.0;               // l = d_parcel / d0
     std::string contactScaling = "l3";      // l3 | l2 | restitution | restitution_l3
     std::string timeStepBasis = "parcel";   // parcel (PBCG) | particle (CG)
+    double parcelVoidage = 0.0;             // restitution scalings: voidage inside a parcel eps_C (§5)
+
+    friend bool operator==(const CoarseGrainingParams&, const CoarseGrainingParams&) = default;
+};
+
+// One voidage band of an EMMS correlation H_d = A (Re + B)^C / s (EMMS.md form 2); A, B, C are cubic
+// polynomials in the voidage, coefficients listed from the constant term up.
+struct EmmsBandParams {
+    double voidageMin = 0.0;
+    double voidageMax = 0.0;
+    std::array<double, 4> a{}, b{}, c{};
+
+    friend bool operator==(const EmmsBandParams&, const EmmsBandParams&) = default;
 };
 
 struct CouplingParams {
@@ -70,21 +92,33 @@ struct CouplingParams {
     double clusterSize = 0.0;       // cell_clusters: cluster edge length [m] (0 = use clusterCells)
     int clusterCells = 8;           // cell_clusters: cells per cluster when clusterSize = 0
     double minVoidage = 0.35;       // clamp floor for the voidage
+    double bandwidth = 0.0;         // diffusion smoothing: Gaussian bandwidth b = sqrt(4 D T) [m]
+    double emmsScale = 1.0;         // drag_correction "table": the scale s of H_d = A (Re + B)^C / s
+    std::vector<EmmsBandParams> emmsBands;  // drag_correction "table": bands of form 2 ...
+    std::filesystem::path emmsFile;         // ... or a CSV table H_d(eps[, Re]) (form 3), case-relative
+
+    friend bool operator==(const CouplingParams&, const CouplingParams&) = default;
 };
 
 struct TimeParams {
     double end = 1.0;               // simulated end time [s]
     std::optional<double> demDt;    // explicit DEM step [s]; empty = "auto"
     bool forceDt = false;
+
+    friend bool operator==(const TimeParams&, const TimeParams&) = default;
 };
 
 struct ProbeParams {
     std::string name;
     Vector3 point{};
+
+    friend bool operator==(const ProbeParams&, const ProbeParams&) = default;
 };
 
 struct PressureDropParams {
     std::string name, from, to;
+
+    friend bool operator==(const PressureDropParams&, const PressureDropParams&) = default;
 };
 
 struct OutputParams {
@@ -92,6 +126,8 @@ struct OutputParams {
     double statisticsFrom = 0.0;    // start of the statistics window [s]
     std::vector<ProbeParams> probes;
     std::vector<PressureDropParams> pressureDrops;
+
+    friend bool operator==(const OutputParams&, const OutputParams&) = default;
 };
 
 struct CaseParams {
@@ -106,6 +142,8 @@ struct CaseParams {
     CouplingParams coupling;
     TimeParams time;
     OutputParams output;
+
+    friend bool operator==(const CaseParams&, const CaseParams&) = default;
 };
 
 } // namespace cgdem

@@ -1,0 +1,338 @@
+#include "io/ConfigSchema.hpp"
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <regex>
+
+namespace cgdem::io {
+namespace {
+
+// Small builders so that each key below reads as one declaration.
+Bound above(double value) { return {value, false}; }
+Bound atLeast(double value) { return {value, true}; }
+Bound below(double value) { return {value, false}; }
+Bound atMost(double value) { return {value, true}; }
+
+Validator range(std::optional<Bound> lower, std::optional<Bound> upper = std::nullopt) {
+    Validator validator;
+    validator.lower = lower;
+    validator.upper = upper;
+    return validator;
+}
+Validator positive() { return range(above(0.0)); }
+Validator nonNegative() { return range(atLeast(0.0)); }
+Validator oneOf(std::vector<std::string> choices) {
+    Validator validator;
+    validator.choices = std::move(choices);
+    return validator;
+}
+
+KeySchema key(std::string name, ValueType type, std::optional<ConfigValue> defaultValue, Validator validator,
+              std::string unit, std::string help, std::optional<Condition> appliesWhen = std::nullopt) {
+    KeySchema schema;
+    schema.name = std::move(name);
+    schema.type = type;
+    schema.defaultValue = std::move(defaultValue);
+    schema.validator = std::move(validator);
+    schema.unit = std::move(unit);
+    schema.help = std::move(help);
+    schema.appliesWhen = std::move(appliesWhen);
+    return schema;
+}
+KeySchema required(KeySchema schema) {
+    schema.required = true;
+    schema.defaultValue.reset();
+    return schema;
+}
+
+Condition when(std::string keyName, std::vector<std::string> values) { return {std::move(keyName), std::move(values)}; }
+
+const std::string number = R"([-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?)";
+const std::string point = R"(\[\s*)" + number + R"(\s*,\s*)" + number + R"(\s*,\s*)" + number + R"(\s*\])";
+
+// Insertion regions the particle inserter understands; checked here so a typo stops at start-up.
+std::optional<std::string> checkFill(const std::string& text) {
+    static const std::regex box(R"(\s*box\s*)" + point + R"(\s*)" + point + R"(\s*)");
+    static const std::regex belowHeight(R"(\s*below\s+)" + number + R"(\s*)");
+    if (std::regex_match(text, box) || std::regex_match(text, belowHeight)) return std::nullopt;
+    return "expected \"box [x0,y0,z0] [x1,y1,z1]\" or \"below <height>\"";
+}
+
+std::optional<std::string> checkMeshFile(const std::string& text) {
+    auto endsWith = [&](const std::string& suffix) {
+        return text.size() > suffix.size() && text.compare(text.size() - suffix.size(), suffix.size(), suffix) == 0;
+    };
+    if (endsWith(".geo") || endsWith(".msh")) return std::nullopt;
+    return "expected a .geo or .msh file";
+}
+
+std::optional<std::string> checkNonEmpty(const std::string& text) {
+    if (text.empty()) return "expected a non-empty name";
+    return std::nullopt;
+}
+
+Validator textCheck(std::function<std::optional<std::string>(const std::string&)> check, std::string rule) {
+    Validator validator;
+    validator.text = std::move(check);
+    validator.textRule = std::move(rule);
+    return validator;
+}
+
+using VT = ValueType;
+using Vec3 = std::array<double, 3>;
+
+std::vector<SectionSchema> buildSchema() {
+    std::vector<SectionSchema> sections;
+
+    sections.push_back({"case", SectionKind::Table, false, "Case identity.",
+        {key("name", VT::String, std::nullopt, textCheck(checkNonEmpty, "non-empty"), "",
+             "Case name used for the output folder; default: the case folder's name.")}, std::nullopt});
+
+    sections.push_back({"mesh", SectionKind::Table, true, "The gmsh mesh; its physical surface groups name the boundaries.",
+        {required(key("file", VT::String, std::nullopt, textCheck(checkMeshFile, "*.geo or *.msh"), "",
+                      "Mesh file, relative to the case folder: .geo (meshed at start-up) or .msh.")),
+         key("size", VT::Float, 0.0, nonNegative(), "m", "Target cell size for .geo meshing; 0 = the .geo's own sizes."),
+         key("elements", VT::String, std::string("auto"), oneOf({"auto", "tet", "hex"}), "",
+             "Element kind for .geo meshing."),
+         key("renumber", VT::Boolean, false, {}, "", "Reorder cells for memory locality (RCM on the cell graph).")},
+        std::nullopt});
+
+    const std::vector<std::string> boundaryTypes{"velocity_inlet", "mass_flow_inlet", "pressure_outlet", "wall", "slip_wall"};
+    sections.push_back({"boundary", SectionKind::NamedTables, false,
+        "[boundary.<group>]: the condition on the mesh's physical surface group <group>.",
+        {required(key("type", VT::String, std::nullopt, oneOf(boundaryTypes), "", "Boundary condition.")),
+         key("velocity", VT::Vector3, std::nullopt, {}, "m/s",
+             "velocity_inlet: superficial gas velocity vector (give this or normal_velocity).",
+             when("type", {"velocity_inlet"})),
+         key("normal_velocity", VT::Float, std::nullopt, {}, "m/s",
+             "velocity_inlet: superficial velocity into the domain (give this or velocity).",
+             when("type", {"velocity_inlet"})),
+         required(key("mass_flow", VT::Float, std::nullopt, nonNegative(), "kg/s", "mass_flow_inlet: gas mass flow.",
+                      when("type", {"mass_flow_inlet"}))),
+         key("pressure", VT::Float, 0.0, {}, "Pa", "pressure_outlet: gauge pressure.", when("type", {"pressure_outlet"}))},
+        std::nullopt});
+
+    sections.push_back({"gas", SectionKind::Table, false, "Gas phase; absent = no gas (pure DEM).",
+        {key("density", VT::Float, 1.184, positive(), "kg/m3", "Gas density."),
+         key("viscosity", VT::Float, 1.855e-5, positive(), "Pa s", "Dynamic viscosity."),
+         key("dt", VT::Float, 5e-5, positive(), "s", "Gas time step."),
+         key("turbulence", VT::String, std::string("laminar"), oneOf({"laminar", "realizable_k_epsilon"}), "",
+             "Turbulence model."),
+         key("momentum_model", VT::String, std::string("A"), oneOf({"A", "B"}), "",
+             "Volume-averaged momentum form (PHYSICS.md section 1).")},
+        std::nullopt});
+
+    const auto lsd = when("contact", {"linear_spring_dashpot"});
+    sections.push_back({"particles", SectionKind::Table, false, "Primary particles; absent = no DEM (pure CFD).",
+        {key("density", VT::Float, 2500.0, positive(), "kg/m3", "Primary particle density."),
+         required(key("diameter", VT::Float, std::nullopt, positive(), "m", "Primary particle diameter d0.")),
+         required(key("count", VT::Integer, std::nullopt, range(atLeast(0.0)), "",
+                      "Number of primary particles (or parcels, see count_of).")),
+         key("count_of", VT::String, std::string("particles"), oneOf({"particles", "parcels"}), "",
+             "Whether count is primary particles (divided by l^3) or parcels."),
+         required(key("fill", VT::String, std::nullopt, textCheck(checkFill, "box [x0,y0,z0] [x1,y1,z1] | below <z>"), "m",
+                      "Insertion region.")),
+         key("contact", VT::String, std::string("hertz_mindlin"), oneOf({"hertz_mindlin", "linear_spring_dashpot"}), "",
+             "Normal contact model."),
+         key("youngs_modulus", VT::Float, 1e7, positive(), "Pa", "Young's modulus."),
+         key("poisson_ratio", VT::Float, 0.3, range(above(-1.0), below(0.5)), "-", "Poisson ratio."),
+         key("restitution", VT::Float, 0.9, range(above(0.0), atMost(1.0)), "-", "Coefficient of restitution."),
+         key("friction", VT::Float, 0.3, nonNegative(), "-", "Sliding friction coefficient C_fs."),
+         key("rolling_friction", VT::Float, 0.0, nonNegative(), "-", "Rolling friction C_fr; 0 = no rolling resistance."),
+         key("rolling_model", VT::String, std::string("cdt"), oneOf({"cdt", "epsd"}), "",
+             "Rolling resistance model (type A constant directional torque, type C elastic-plastic spring-dashpot)."),
+         key("rotation", VT::Boolean, true, {}, "", "Integrate angular velocities."),
+         required(key("characteristic_velocity", VT::Float, std::nullopt, positive(), "m/s",
+                      "linear_spring_dashpot: characteristic impact velocity V_c for k_n.", lsd)),
+         key("seed", VT::Integer, 1LL, range(atLeast(0.0), atMost(std::numeric_limits<unsigned>::max())), "",
+             "Random seed of the insertion.")},
+        std::nullopt});
+
+    sections.push_back({"coarse_graining", SectionKind::Table, false, "Coarse graining of [particles] into parcels.",
+        {key("scale_factor", VT::Float, 1.0, range(atLeast(1.0)), "-", "l = d_parcel / d0."),
+         key("contact_scaling", VT::String, std::string("l3"), oneOf({"l3", "l2", "restitution", "restitution_l3"}), "",
+             "Contact force scaling (PHYSICS.md section 5)."),
+         key("time_step_basis", VT::String, std::string("parcel"), oneOf({"parcel", "particle"}), "",
+             "Diameter used in the DEM time-step criteria: parcel (PBCG) or primary particle (CG)."),
+         required(key("parcel_voidage", VT::Float, std::nullopt, range(atLeast(0.0), below(1.0)), "-",
+                      "Restitution scalings: voidage eps_C inside a parcel (Lu & Benyahia).",
+                      when("contact_scaling", {"restitution", "restitution_l3"})))},
+        std::nullopt});
+
+    const auto clusters = when("smoothing", {"cell_clusters"});
+    const auto table = when("drag_correction", {"table"});
+    sections.push_back({"coupling", SectionKind::Table, false, "Gas-particle coupling; needs [gas] and [particles].",
+        {key("drag", VT::String, std::string("gidaspow"),
+             oneOf({"gidaspow", "gidaspow_blend", "ergun", "wen_yu", "di_felice", "beetstra"}), "", "Drag law."),
+         key("drag_correction", VT::String, std::string("none"), oneOf({"none", "yang2003", "zhang2010", "table"}), "",
+             "EMMS correction H_d (EMMS.md); table = [[coupling.emms_band]] or emms_file."),
+         key("voidage", VT::String, std::string("centroid"), oneOf({"centroid", "divided"}), "", "Voidage model."),
+         key("smoothing", VT::String, std::string("none"), oneOf({"none", "cell_clusters", "diffusion"}), "",
+             "Voidage smoothing."),
+         key("cluster_size", VT::Float, 0.0, nonNegative(), "m",
+             "cell_clusters: cluster edge length; 0 = use cluster_cells.", clusters),
+         key("cluster_cells", VT::Integer, 8LL, range(atLeast(1.0)), "", "cell_clusters: cells per cluster.", clusters),
+         required(key("bandwidth", VT::Float, std::nullopt, positive(), "m",
+                      "diffusion: Gaussian bandwidth b = sqrt(4 D T).", when("smoothing", {"diffusion"}))),
+         // 0.35 sits just under random close packing (0.36) so packed beds are untouched while a
+         // locally over-counted cell (centroid voidage can go negative) cannot stall the drag law.
+         key("min_voidage", VT::Float, 0.35, range(above(0.0), below(1.0)), "-", "Clamp floor for the voidage."),
+         key("emms_scale", VT::Float, 1.0, positive(), "-", "table: the scale s of H_d = A (Re + B)^C / s.", table),
+         key("emms_file", VT::String, std::nullopt, textCheck(checkNonEmpty, "non-empty"), "",
+             "table: CSV of H_d(eps) or H_d(eps, Re), case-relative (instead of emms_band).", table)},
+        std::nullopt});
+
+    sections.push_back({"coupling.emms_band", SectionKind::TableArray, false,
+        "[[coupling.emms_band]]: one voidage band of H_d = A (Re + B)^C / s, A, B, C cubic in eps.",
+        {required(key("voidage_min", VT::Float, std::nullopt, range(atLeast(0.0), atMost(1.0)), "-", "Band start.")),
+         required(key("voidage_max", VT::Float, std::nullopt, range(atLeast(0.0), atMost(1.0)), "-", "Band end.")),
+         required(key("a", VT::Cubic, std::nullopt, {}, "-", "Coefficients of A, constant term first.")),
+         required(key("b", VT::Cubic, std::nullopt, {}, "-", "Coefficients of B, constant term first.")),
+         required(key("c", VT::Cubic, std::nullopt, {}, "-", "Coefficients of C, constant term first."))},
+        table});
+
+    sections.push_back({"time", SectionKind::Table, false, "Time span and steps.",
+        {key("end", VT::Float, 1.0, positive(), "s", "Simulated end time."),
+         key("dem_dt", VT::FloatOrAuto, std::string("auto"), positive(), "s",
+             "DEM time step, or \"auto\" (0.2 of the Rayleigh time)."),
+         key("force_dt", VT::Boolean, false, {}, "", "Accept a dem_dt above 0.3 of the Rayleigh time.")},
+        std::nullopt});
+
+    sections.push_back({"output", SectionKind::Table, false, "Output.",
+        {key("vtk_interval", VT::Float, 0.05, nonNegative(), "s", "VTK output interval; 0 = only the final state."),
+         key("statistics_from", VT::Float, 0.0, nonNegative(), "s", "Start of the statistics window.")},
+        std::nullopt});
+
+    sections.push_back({"output.probe", SectionKind::TableArray, false, "[[output.probe]]: a pressure tap.",
+        {required(key("name", VT::String, std::nullopt, textCheck(checkNonEmpty, "non-empty"), "", "Unique name.")),
+         required(key("point", VT::Vector3, std::nullopt, {}, "m", "Location."))},
+        std::nullopt});
+
+    sections.push_back({"output.pressure_drop", SectionKind::TableArray, false,
+        "[[output.pressure_drop]]: p(from) - p(to) between two probes.",
+        {required(key("name", VT::String, std::nullopt, textCheck(checkNonEmpty, "non-empty"), "", "Unique name.")),
+         required(key("from", VT::String, std::nullopt, {}, "", "Name of a probe.")),
+         required(key("to", VT::String, std::nullopt, {}, "", "Name of a probe."))},
+        std::nullopt});
+
+    return sections;
+}
+
+std::string formatNumber(double value) { return fmt::format("{}", value); }
+
+} // namespace
+
+const std::vector<SectionSchema>& configSchema() {
+    static const std::vector<SectionSchema> schema = buildSchema();
+    return schema;
+}
+
+const SectionSchema* findSection(const std::string& path) {
+    for (const auto& section : configSchema())
+        if (section.path == path) return &section;
+    return nullptr;
+}
+
+const KeySchema* findKey(const SectionSchema& section, const std::string& name) {
+    for (const auto& key : section.keys)
+        if (key.name == name) return &key;
+    return nullptr;
+}
+
+std::vector<const SectionSchema*> childSections(const std::string& path) {
+    std::vector<const SectionSchema*> children;
+    const std::string prefix = path.empty() ? "" : path + ".";
+    for (const auto& section : configSchema()) {
+        if (section.path.compare(0, prefix.size(), prefix) != 0) continue;
+        if (section.path.find('.', prefix.size()) == std::string::npos) children.push_back(&section);
+    }
+    return children;
+}
+
+std::string describeType(ValueType type) {
+    switch (type) {
+    case ValueType::Float: return "a float";
+    case ValueType::Integer: return "an integer";
+    case ValueType::Boolean: return "a boolean";
+    case ValueType::String: return "a string";
+    case ValueType::Vector3: return "an array of 3 numbers";
+    case ValueType::Cubic: return "an array of 4 numbers";
+    case ValueType::FloatOrAuto: return "a float or \"auto\"";
+    }
+    return "?";
+}
+
+std::string describeRule(const KeySchema& key) {
+    const Validator& validator = key.validator;
+    if (!validator.choices.empty()) return fmt::format("one of \"{}\"", fmt::join(validator.choices, "\", \""));
+    if (validator.text) return validator.textRule;
+    std::string rule;
+    if (validator.lower) rule += formatNumber(validator.lower->value) + (validator.lower->inclusive ? " <= " : " < ");
+    if (validator.lower || validator.upper) rule += key.name;
+    if (validator.upper) rule += (validator.upper->inclusive ? " <= " : " < ") + formatNumber(validator.upper->value);
+    return rule;
+}
+
+std::optional<std::string> validationError(const KeySchema& key, const ConfigValue& value) {
+    const Validator& validator = key.validator;
+    if (const auto* text = std::get_if<std::string>(&value)) {
+        if (key.type == ValueType::FloatOrAuto) return std::nullopt;  // "auto", checked by the reader's type pass
+        if (!validator.choices.empty() &&
+            std::find(validator.choices.begin(), validator.choices.end(), *text) == validator.choices.end())
+            return fmt::format("unknown name \"{}\"; valid: \"{}\"", *text, fmt::join(validator.choices, "\", \""));
+        if (validator.text) return validator.text(*text);
+        return std::nullopt;
+    }
+    double number = 0.0;
+    if (const auto* real = std::get_if<double>(&value)) number = *real;
+    else if (const auto* integer = std::get_if<long long>(&value)) number = static_cast<double>(*integer);
+    else return std::nullopt;  // booleans and arrays carry no range
+    const bool lowOk = !validator.lower || (validator.lower->inclusive ? number >= validator.lower->value
+                                                                         : number > validator.lower->value);
+    const bool highOk = !validator.upper || (validator.upper->inclusive ? number <= validator.upper->value
+                                                                          : number < validator.upper->value);
+    if (lowOk && highOk) return std::nullopt;
+    const std::string unit = key.unit.empty() || key.unit == "-" ? "" : " [" + key.unit + "]";
+    return fmt::format("out of range: expected {}{}", describeRule(key), unit);
+}
+
+std::string formatValue(const ConfigValue& value) {
+    struct Formatter {
+        std::string operator()(double number) const { return formatNumber(number); }
+        std::string operator()(long long number) const { return std::to_string(number); }
+        std::string operator()(bool flag) const { return flag ? "true" : "false"; }
+        std::string operator()(const std::string& text) const { return "\"" + text + "\""; }
+        std::string operator()(const std::array<double, 3>& v) const { return fmt::format("[{}]", fmt::join(v, ", ")); }
+        std::string operator()(const std::array<double, 4>& v) const { return fmt::format("[{}]", fmt::join(v, ", ")); }
+    };
+    return std::visit(Formatter{}, value);
+}
+
+std::string describeSchema() {
+    std::string text;
+    for (const auto& section : configSchema()) {
+        const std::string header = section.kind == SectionKind::TableArray ? "[[" + section.path + "]]"
+                                   : section.kind == SectionKind::NamedTables ? "[" + section.path + ".<name>]"
+                                                                              : "[" + section.path + "]";
+        text += fmt::format("{}{}  {}\n", header, section.required ? " (required)" : "", section.help);
+        for (const auto& key : section.keys) {
+            const std::string value = key.required ? "required"
+                                      : key.defaultValue ? "default " + formatValue(*key.defaultValue)
+                                                         : "optional";
+            const std::string rule = describeRule(key);
+            const std::string condition = key.appliesWhen ? fmt::format(" (only with {} = \"{}\")", key.appliesWhen->key,
+                                                                        fmt::join(key.appliesWhen->values, "\"|\""))
+                                                          : "";
+            text += fmt::format("  {:<24} {}, {}{}{}{}  {}\n", key.name, describeType(key.type), value,
+                                rule.empty() ? "" : ", " + rule, key.unit.empty() ? "" : " [" + key.unit + "]",
+                                condition, key.help);
+        }
+    }
+    return text;
+}
+
+} // namespace cgdem::io

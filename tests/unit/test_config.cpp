@@ -1,0 +1,624 @@
+// Case config reader: good configs load and round-trip through resolvedToml, defaults fill in from the
+// schema, overrides are validated like the file, and each kind of bad input throws an InputError whose
+// message starts with "file:line:" of the offending node and names the key.
+#include "io/Config.hpp"
+#include "io/ConfigSchema.hpp"
+#include "io/NearestName.hpp"
+#include "mesh/InputError.hpp"
+
+#include <gtest/gtest.h>
+#include <toml++/toml.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+namespace fs = std::filesystem;
+using namespace cgdem;
+using namespace cgdem::io;
+
+namespace {
+
+fs::path scratch() {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    fs::path dir = fs::path(CGDEM_TEST_TMP) / info->name();
+    fs::create_directories(dir);
+    return dir;
+}
+
+fs::path writeFile(const fs::path& dir, const std::string& name, const std::string& content) {
+    fs::path file = dir / name;
+    std::ofstream out(file, std::ios::binary);
+    out << content;
+    return file;
+}
+
+// 1-based line of the first line containing `needle`; the expected line comes from the input text.
+int lineOf(const std::string& content, const std::string& needle) {
+    const auto at = content.find(needle);
+    EXPECT_NE(at, std::string::npos) << needle;
+    return 1 + static_cast<int>(std::count(content.begin(), content.begin() + static_cast<std::ptrdiff_t>(at), '\n'));
+}
+
+std::string errorOf(const fs::path& path, const std::vector<std::string>& overrides = {}) {
+    try {
+        loadConfig(path, overrides);
+    } catch (const InputError& error) {
+        return error.what();
+    }
+    ADD_FAILURE() << "no InputError for " << path;
+    return "";
+}
+
+// The message must start with "<path>:<line>:" (line 0 = no line) and contain every fragment.
+void expectError(const fs::path& path, int line, const std::vector<std::string>& fragments,
+                 const std::vector<std::string>& overrides = {}) {
+    const std::string message = errorOf(path, overrides);
+    const std::string prefix = path.string() + (line > 0 ? ":" + std::to_string(line) + ":" : ":");
+    EXPECT_EQ(message.rfind(prefix, 0), 0u) << "expected prefix '" << prefix << "' in: " << message;
+    EXPECT_NE(message.find(path.filename().string() + (line > 0 ? ":" + std::to_string(line) : "")), std::string::npos);
+    for (const auto& fragment : fragments) EXPECT_NE(message.find(fragment), std::string::npos) << fragment << " in: " << message;
+}
+
+const std::string minimal = "[mesh]\nfile = \"bed.geo\"\n";
+const std::string particlesBlock =
+    "[particles]\ndiameter = 1.52e-3\ncount = 1000\nfill = \"below 0.15\"\n";
+
+// A bad config: `content`, whose offending line contains `needle`, must fail there naming the key.
+void expectBadLine(const std::string& name, const std::string& content, const std::string& needle,
+                   const std::vector<std::string>& fragments) {
+    const fs::path file = writeFile(scratch(), name, content);
+    expectError(file, lineOf(content, needle), fragments);
+}
+
+const std::string fullConfig = R"([case]
+name = "rect_bed"
+
+[mesh]
+file = "bed.geo"
+size = 0.003
+elements = "hex"
+renumber = true
+
+[boundary.inlet]
+type = "velocity_inlet"
+velocity = [0, 0, 1.2]
+
+[boundary.outlet]
+type = "pressure_outlet"
+pressure = 101.5
+
+[boundary.walls]
+type = "wall"
+
+[boundary.distributor]
+type = "mass_flow_inlet"
+mass_flow = 0.0315
+
+[boundary.top]
+type = "velocity_inlet"
+normal_velocity = 0.5
+
+[gas]
+density = 1.184
+viscosity = 1.855e-5
+dt = 5e-5
+turbulence = "laminar"
+momentum_model = "B"
+
+[particles]
+density = 2523
+diameter = 1.52e-3
+count = 1108700
+count_of = "particles"
+fill = "box [0, 0, 0] [0.15, 0.15, 0.15]"
+contact = "hertz_mindlin"
+youngs_modulus = 1e7
+poisson_ratio = 0.3
+restitution = 0.97
+friction = 0.15
+rolling_friction = 0.001
+rolling_model = "epsd"
+rotation = true
+seed = 42
+
+[coarse_graining]
+scale_factor = 3
+contact_scaling = "restitution_l3"
+parcel_voidage = 0.4
+time_step_basis = "particle"
+
+[coupling]
+drag = "gidaspow_blend"
+drag_correction = "table"
+emms_scale = 1.376
+voidage = "divided"
+smoothing = "cell_clusters"
+cluster_size = 0.012
+min_voidage = 0.3
+
+[[coupling.emms_band]]
+voidage_min = 0.65
+voidage_max = 0.712
+a = [-0.70, 3.35, -5.36, 2.93]
+b = [107.42, -509.47, 799.18, -414.05]
+c = [3.87, -16.80, 29.54, -17.62]
+
+[[coupling.emms_band]]
+voidage_min = 0.712
+voidage_max = 0.976
+a = [0.99, -2.09, 0.08, 1.33]
+b = [25.28, -79.46, 83.31, -29.12]
+c = [0.91, 4.52, -11.89, 6.76]
+
+[time]
+end = 20.0
+dem_dt = 1e-5
+force_dt = true
+
+[output]
+vtk_interval = 0.05
+statistics_from = 5.0
+
+[[output.probe]]
+name = "p0"
+point = [0.075, 0.075, 0.0]
+
+[[output.probe]]
+name = "p36"
+point = [0.075, 0.075, 0.36]
+
+[[output.pressure_drop]]
+name = "bed"
+from = "p0"
+to = "p36"
+)";
+
+// Round trips change only where the config came from, not what it says.
+CaseParams comparable(CaseParams params) {
+    params.configFile.clear();
+    for (auto& boundary : params.boundaries) boundary.line = 0;
+    return params;
+}
+
+double schemaDefault(const std::string& section, const std::string& key) {
+    return std::get<double>(*findKey(*findSection(section), key)->defaultValue);
+}
+
+} // namespace
+
+// --- good configs --------------------------------------------------------------------------------------
+
+TEST(Config, FullConfigReadsEveryValue) {
+    const fs::path file = writeFile(scratch(), "case.toml", fullConfig);
+    const CaseParams params = loadConfig(file.parent_path());
+    EXPECT_EQ(params.name, "rect_bed");
+    EXPECT_EQ(params.configFile, file);
+    EXPECT_EQ(params.caseDir, file.parent_path());
+    EXPECT_EQ(params.mesh.file, fs::path("bed.geo"));
+    EXPECT_DOUBLE_EQ(params.mesh.size, 0.003);
+    EXPECT_EQ(params.mesh.elements, "hex");
+    EXPECT_TRUE(params.mesh.renumber);
+
+    ASSERT_EQ(params.boundaries.size(), 5u);
+    std::vector<std::string> names;
+    for (const auto& boundary : params.boundaries) names.push_back(boundary.name);
+    EXPECT_EQ(names, (std::vector<std::string>{"distributor", "inlet", "outlet", "top", "walls"}));
+    const auto& inlet = params.boundaries[1];
+    EXPECT_EQ(inlet.type, "velocity_inlet");
+    ASSERT_TRUE(inlet.velocity);
+    EXPECT_EQ(*inlet.velocity, (Vector3{0.0, 0.0, 1.2}));
+    EXPECT_FALSE(inlet.normalVelocity);
+    EXPECT_EQ(inlet.line, lineOf(fullConfig, "[boundary.inlet]"));
+    EXPECT_DOUBLE_EQ(*params.boundaries[0].massFlow, 0.0315);
+    EXPECT_DOUBLE_EQ(params.boundaries[2].pressure, 101.5);
+    EXPECT_DOUBLE_EQ(*params.boundaries[3].normalVelocity, 0.5);
+
+    ASSERT_TRUE(params.gas && params.particles);
+    EXPECT_DOUBLE_EQ(params.gas->viscosity, 1.855e-5);
+    EXPECT_EQ(params.gas->momentumModel, "B");
+    EXPECT_DOUBLE_EQ(params.particles->density, 2523.0);
+    EXPECT_EQ(params.particles->count, 1108700);
+    EXPECT_DOUBLE_EQ(params.particles->restitution, 0.97);
+    EXPECT_DOUBLE_EQ(params.particles->rollingFriction, 0.001);
+    EXPECT_EQ(params.particles->rollingModel, "epsd");
+    EXPECT_EQ(params.particles->seed, 42u);
+    EXPECT_DOUBLE_EQ(params.coarseGraining.scaleFactor, 3.0);
+    EXPECT_EQ(params.coarseGraining.contactScaling, "restitution_l3");
+    EXPECT_DOUBLE_EQ(params.coarseGraining.parcelVoidage, 0.4);
+    EXPECT_EQ(params.coarseGraining.timeStepBasis, "particle");
+    EXPECT_EQ(params.coupling.drag, "gidaspow_blend");
+    EXPECT_DOUBLE_EQ(params.coupling.clusterSize, 0.012);
+    EXPECT_DOUBLE_EQ(params.coupling.minVoidage, 0.3);
+    EXPECT_DOUBLE_EQ(params.coupling.emmsScale, 1.376);
+    ASSERT_EQ(params.coupling.emmsBands.size(), 2u);
+    EXPECT_DOUBLE_EQ(params.coupling.emmsBands[1].voidageMax, 0.976);
+    EXPECT_EQ(params.coupling.emmsBands[0].b, (std::array<double, 4>{107.42, -509.47, 799.18, -414.05}));
+    EXPECT_DOUBLE_EQ(params.time.end, 20.0);
+    ASSERT_TRUE(params.time.demDt);
+    EXPECT_DOUBLE_EQ(*params.time.demDt, 1e-5);
+    EXPECT_TRUE(params.time.forceDt);
+    ASSERT_EQ(params.output.probes.size(), 2u);
+    EXPECT_EQ(params.output.probes[1].name, "p36");
+    EXPECT_DOUBLE_EQ(params.output.probes[1].point[2], 0.36);
+    ASSERT_EQ(params.output.pressureDrops.size(), 1u);
+    EXPECT_EQ(params.output.pressureDrops[0].from, "p0");
+    EXPECT_EQ(params.output.pressureDrops[0].to, "p36");
+}
+
+TEST(Config, ResolvedTomlRoundTripsExactly) {
+    const fs::path dir = scratch();
+    const CaseParams original = loadConfig(writeFile(dir, "case.toml", fullConfig));
+    const std::string resolved = resolvedToml(original);
+    const CaseParams reloaded = loadConfig(writeFile(dir, "resolved.toml", resolved));
+    EXPECT_EQ(comparable(reloaded), comparable(original));
+    EXPECT_EQ(resolvedToml(reloaded), resolved);
+
+    // A config that leans on defaults round-trips too, and its resolved form spells the defaults out.
+    const CaseParams sparse = loadConfig(writeFile(dir, "sparse.toml", minimal + "[gas]\n" + particlesBlock));
+    const std::string sparseResolved = resolvedToml(sparse);
+    EXPECT_NE(sparseResolved.find("youngs_modulus"), std::string::npos);
+    EXPECT_NE(sparseResolved.find("dem_dt = 'auto'"), std::string::npos) << sparseResolved;
+    EXPECT_EQ(comparable(loadConfig(writeFile(dir, "sparse_resolved.toml", sparseResolved))), comparable(sparse));
+}
+
+TEST(Config, ResolvedTomlWritesEveryApplicableKey) {
+    const fs::path dir = scratch();
+    const auto resolved = toml::parse(resolvedToml(loadConfig(writeFile(dir, "case.toml", fullConfig))));
+    for (const auto& section : configSchema()) {
+        if (section.kind != SectionKind::Table) continue;
+        const auto* table = resolved.at_path(section.path).as_table();
+        ASSERT_NE(table, nullptr) << section.path;
+        for (const auto& key : section.keys) {
+            const bool conditional = key.appliesWhen.has_value();
+            if (!conditional && (key.defaultValue || key.required)) {
+                EXPECT_TRUE(table->contains(key.name)) << section.path << "." << key.name;
+            }
+        }
+    }
+}
+
+TEST(Config, DefaultsFillInFromTheSchema) {
+    const fs::path dir = scratch() / "my_case";
+    fs::create_directories(dir);
+    writeFile(dir, "case.toml", minimal + "[gas]\n" + particlesBlock);
+    const CaseParams params = loadConfig(dir);
+    EXPECT_EQ(params.name, "my_case");  // the folder name when [case] name is absent
+    ASSERT_TRUE(params.gas);
+    EXPECT_EQ(*params.gas, GasParams{});  // schema defaults agree with the struct's
+    EXPECT_DOUBLE_EQ(params.gas->density, schemaDefault("gas", "density"));
+    ParticleParams expected;
+    expected.diameter = 1.52e-3;
+    expected.count = 1000;
+    expected.fill = "below 0.15";
+    EXPECT_EQ(*params.particles, expected);
+    EXPECT_EQ(params.coarseGraining, CoarseGrainingParams{});
+    EXPECT_EQ(params.coupling, CouplingParams{});
+    EXPECT_EQ(params.time, TimeParams{});
+    EXPECT_FALSE(params.time.demDt);  // "auto"
+    EXPECT_EQ(params.output, OutputParams{});
+    EXPECT_DOUBLE_EQ(params.output.vtkInterval, schemaDefault("output", "vtk_interval"));
+    EXPECT_EQ(params.mesh.elements, "auto");
+    EXPECT_TRUE(params.boundaries.empty());
+
+    // Absent [gas] / [particles] mean the effect is off.
+    const CaseParams bare = loadConfig(writeFile(dir, "bare.toml", minimal));
+    EXPECT_FALSE(bare.gas);
+    EXPECT_FALSE(bare.particles);
+}
+
+TEST(Config, BoundsAreInclusiveOrExclusiveAsDeclared) {
+    const fs::path dir = scratch();
+    const std::string edges = minimal + particlesBlock +
+                              "restitution = 1.0\npoisson_ratio = -0.99\nfriction = 0\n[coarse_graining]\nscale_factor = 1\n";
+    const CaseParams params = loadConfig(writeFile(dir, "edges.toml", edges));
+    EXPECT_DOUBLE_EQ(params.particles->restitution, 1.0);
+    EXPECT_DOUBLE_EQ(params.particles->poissonRatio, -0.99);
+    EXPECT_DOUBLE_EQ(params.coarseGraining.scaleFactor, 1.0);
+
+    const KeySchema& restitution = *findKey(*findSection("particles"), "restitution");
+    EXPECT_FALSE(validationError(restitution, 1.0));
+    EXPECT_TRUE(validationError(restitution, 1.0 + 1e-12));
+    EXPECT_TRUE(validationError(restitution, 0.0));
+    EXPECT_FALSE(validationError(restitution, 1e-12));
+}
+
+TEST(Config, OverridesApplyAndAreValidated) {
+    const fs::path dir = scratch();
+    const fs::path file = writeFile(dir, "case.toml", fullConfig);
+    const CaseParams params = loadConfig(file, {"coarse_graining.scale_factor=2", "boundary.inlet.velocity=[0,0,1.6]",
+                                               "particles.rolling_model=cdt", "time.dem_dt=auto", "case.name=\"variant\""});
+    EXPECT_DOUBLE_EQ(params.coarseGraining.scaleFactor, 2.0);
+    EXPECT_EQ(*params.boundaries[1].velocity, (Vector3{0.0, 0.0, 1.6}));
+    EXPECT_EQ(params.particles->rollingModel, "cdt");
+    EXPECT_FALSE(params.time.demDt);
+    EXPECT_EQ(params.name, "variant");
+
+    // Quoted and bare strings are the same; a model switch brings its required keys with it.
+    const std::string missing = errorOf(file, {"particles.contact=\"linear_spring_dashpot\""});
+    EXPECT_EQ(missing.rfind("--set particles.contact=\"linear_spring_dashpot\":", 0), 0u) << missing;
+    EXPECT_NE(missing.find("characteristic_velocity"), std::string::npos) << missing;
+    const CaseParams spring = loadConfig(file, {"particles.contact=linear_spring_dashpot", "particles.characteristic_velocity=2"});
+    EXPECT_EQ(spring.particles->contact, "linear_spring_dashpot");
+    EXPECT_DOUBLE_EQ(spring.particles->characteristicVelocity, 2.0);
+
+    // An override can switch a section on.
+    const CaseParams gasOn = loadConfig(writeFile(dir, "minimal.toml", minimal), {"gas.density=1.2"});
+    ASSERT_TRUE(gasOn.gas);
+    EXPECT_DOUBLE_EQ(gasOn.gas->density, 1.2);
+}
+
+TEST(Config, BadOverridesNameTheOverride) {
+    const fs::path file = writeFile(scratch(), "case.toml", fullConfig);
+    auto expectOverrideError = [&](const std::string& override, const std::vector<std::string>& fragments) {
+        const std::string message = errorOf(file, {override});
+        const std::string key = override.substr(0, override.find('='));
+        EXPECT_EQ(message.rfind("--set " + key, 0), 0u) << message;
+        for (const auto& fragment : fragments) EXPECT_NE(message.find(fragment), std::string::npos) << fragment << " in: " << message;
+    };
+    expectOverrideError("foo.bar=1", {"unknown key 'foo.bar'"});
+    expectOverrideError("coarse_graining.scale_facter=3", {"unknown key", "did you mean 'scale_factor'?"});
+    expectOverrideError("coarse_graining.scale_factor=0.5", {"coarse_graining.scale_factor", "1 <= scale_factor"});
+    expectOverrideError("gas.density=abc", {"gas.density", "expected a float", "\"abc\""});
+    expectOverrideError("particles.contact=hertz", {"particles.contact", "hertz_mindlin", "linear_spring_dashpot"});
+    expectOverrideError("output.probe.name=x", {"[[output.probe]]"});
+    expectOverrideError("boundary.inlet=1", {"boundary.<name>.<key>"});
+    expectOverrideError("nonsense", {"KEY=VALUE"});
+    expectOverrideError("boundary.walls.velocity=[0,0,1]", {"boundary.walls.velocity", "velocity_inlet"});
+}
+
+TEST(Config, NearestNameFindsPlausibleTypos) {
+    EXPECT_EQ(editDistance("kitten", "sitting"), 3u);
+    EXPECT_EQ(editDistance("resitution", "restitution"), 1u);
+    EXPECT_EQ(editDistance("restiuttion", "restitution"), 1u);  // one transposition
+    const std::vector<std::string> keys{"density", "restitution", "friction"};
+    EXPECT_EQ(nearestName("restitiution", keys), "restitution");
+    EXPECT_FALSE(nearestName("temperature", keys));
+}
+
+TEST(Config, SchemaDescriptionListsEveryKey) {
+    const std::string text = describeSchema();
+    for (const auto& section : configSchema())
+        for (const auto& key : section.keys) EXPECT_NE(text.find(key.name), std::string::npos) << key.name;
+    EXPECT_NE(text.find("[[output.probe]]"), std::string::npos);
+}
+
+// --- bad configs ---------------------------------------------------------------------------------------
+
+TEST(ConfigErrors, MisspelledKeySuggestsNearest) {
+    expectBadLine("typo.toml", minimal + particlesBlock + "restitiution = 0.9\n", "restitiution",
+                  {"particles.restitiution", "did you mean 'restitution'?"});
+}
+
+TEST(ConfigErrors, UnknownSectionSuggestsNearest) {
+    expectBadLine("section.toml", minimal + "[gass]\ndensity = 1.2\n", "[gass]", {"[gass]", "did you mean 'gas'?"});
+}
+
+TEST(ConfigErrors, EmptyFile) { expectError(writeFile(scratch(), "empty.toml", ""), 1, {"empty config", "[mesh]"}); }
+
+TEST(ConfigErrors, CommentOnlyFileIsEmpty) {
+    expectError(writeFile(scratch(), "comments.toml", "# nothing here\n\n"), 1, {"empty config"});
+}
+
+TEST(ConfigErrors, BinaryFile) {
+    const std::string content = std::string("[mesh]\nfile = \"a.geo\"\n") + std::string("\x7f" "ELF\x02\x01\x00\x00\x13", 9);
+    expectBadLine("binary.toml", content, "ELF", {"binary"});
+}
+
+TEST(ConfigErrors, NonUtf8File) {
+    const std::string content = minimal + "[case]\nname = \"\xff\xfe\"\n";
+    expectBadLine("latin.toml", content, "name =", {"utf-8"});
+}
+
+TEST(ConfigErrors, TruncatedFile) {
+    const std::string content = minimal + particlesBlock + "youngs_modulus = 1e7\nrestitution = [0.9,";
+    expectBadLine("truncated.toml", content, "restitution = [", {"end-of-file", "truncated"});
+}
+
+TEST(ConfigErrors, DuplicateKey) {
+    const std::string content = minimal + "[gas]\ndensity = 1.2\nviscosity = 1e-5\ndensity = 1.3\n";
+    expectBadLine("duplicate.toml", content, "density = 1.3", {"density"});
+}
+
+TEST(ConfigErrors, SyntaxError) {
+    const std::string content = minimal + particlesBlock + "youngs_modulus = 1e7 Pa\n";
+    const std::string line = "youngs_modulus = 1e7 Pa";
+    const std::string column = std::to_string(line.find("Pa") + 1);
+    expectBadLine("syntax.toml", content, line, {":" + std::to_string(lineOf(content, line)) + ":" + column + ":"});
+}
+
+TEST(ConfigErrors, WrongTypeStringForFloat) {
+    expectBadLine("type_string.toml", minimal + "[gas]\ndensity = \"heavy\"\n", "density",
+                  {"gas.density", "expected a float", "got the string \"heavy\""});
+}
+
+TEST(ConfigErrors, WrongTypeIntegerForBoolean) {
+    expectBadLine("type_bool.toml", minimal + particlesBlock + "rotation = 1\n", "rotation",
+                  {"particles.rotation", "expected a boolean", "got the integer 1"});
+}
+
+TEST(ConfigErrors, WrongTypeFloatForInteger) {
+    const std::string content = "[mesh]\nfile = \"bed.geo\"\n[particles]\ndiameter = 1e-3\ncount = 1.5\nfill = \"below 0.1\"\n";
+    expectBadLine("type_int.toml", content, "count", {"particles.count", "expected an integer", "float 1.5"});
+}
+
+TEST(ConfigErrors, WrongVectorLength) {
+    const std::string content = minimal + "[boundary.inlet]\ntype = \"velocity_inlet\"\nvelocity = [0, 1.2]\n";
+    expectBadLine("vector.toml", content, "velocity =", {"boundary.inlet.velocity", "array of 3 numbers"});
+}
+
+TEST(ConfigErrors, NonFiniteFloat) {
+    expectBadLine("inf.toml", minimal + "[gas]\nviscosity = inf\n", "viscosity", {"gas.viscosity", "expected a float"});
+}
+
+TEST(ConfigErrors, NonTableWhereTableExpected) {
+    expectBadLine("not_table.toml", "gas = 3\n" + minimal, "gas = 3", {"gas", "expected a table [gas]", "integer 3"});
+}
+
+TEST(ConfigErrors, BoundaryWithoutGroupName) {
+    expectBadLine("boundary_flat.toml", minimal + "[boundary]\ntype = \"wall\"\n", "type =",
+                  {"boundary.type", "expected a table"});
+}
+
+TEST(ConfigErrors, RestitutionAboveOne) {
+    expectBadLine("e_above_1.toml", minimal + particlesBlock + "restitution = 1.2\n", "restitution",
+                  {"particles.restitution", "0 < restitution <= 1"});
+}
+
+TEST(ConfigErrors, PoissonRatioAtHalf) {
+    expectBadLine("nu.toml", minimal + particlesBlock + "poisson_ratio = 0.5\n", "poisson_ratio",
+                  {"particles.poisson_ratio", "-1 < poisson_ratio < 0.5"});
+}
+
+TEST(ConfigErrors, GasDensityZero) {
+    expectBadLine("rho_gas.toml", minimal + "[gas]\ndensity = 0\n", "density", {"gas.density", "0 < density", "kg/m3"});
+}
+
+TEST(ConfigErrors, ParticleDensityNegative) {
+    expectBadLine("rho_p.toml", minimal + particlesBlock + "density = -2500\n", "density = -",
+                  {"particles.density", "0 < density"});
+}
+
+TEST(ConfigErrors, ScaleFactorBelowOne) {
+    expectBadLine("l.toml", minimal + particlesBlock + "[coarse_graining]\nscale_factor = 0.5\n", "scale_factor",
+                  {"coarse_graining.scale_factor", "1 <= scale_factor"});
+}
+
+TEST(ConfigErrors, DiameterZero) {
+    const std::string content = minimal + "[particles]\ndiameter = 0.0\ncount = 10\nfill = \"below 0.1\"\n";
+    expectBadLine("d.toml", content, "diameter", {"particles.diameter", "0 < diameter", "[m]"});
+}
+
+TEST(ConfigErrors, NegativeTimeStep) {
+    expectBadLine("dt.toml", minimal + "[gas]\ndt = -5e-5\n", "dt =", {"gas.dt", "0 < dt"});
+}
+
+TEST(ConfigErrors, MinVoidageOne) {
+    expectBadLine("eps_min.toml", minimal + "[gas]\n" + particlesBlock + "[coupling]\nmin_voidage = 1.0\n", "min_voidage",
+                  {"coupling.min_voidage", "0 < min_voidage < 1"});
+}
+
+TEST(ConfigErrors, UnknownContactModel) {
+    expectBadLine("model.toml", minimal + particlesBlock + "contact = \"hertz\"\n", "contact",
+                  {"particles.contact", "unknown name \"hertz\"", "hertz_mindlin", "linear_spring_dashpot"});
+}
+
+TEST(ConfigErrors, UnknownDragLaw) {
+    expectBadLine("drag.toml", minimal + "[gas]\n" + particlesBlock + "[coupling]\ndrag = \"gidaspo\"\n", "drag =",
+                  {"coupling.drag", "gidaspow", "beetstra"});
+}
+
+TEST(ConfigErrors, UnknownBoundaryType) {
+    expectBadLine("bc.toml", minimal + "[boundary.top]\ntype = \"outflow\"\n", "type =",
+                  {"boundary.top.type", "pressure_outlet"});
+}
+
+TEST(ConfigErrors, BadDemDt) {
+    expectBadLine("dem_dt.toml", minimal + "[time]\ndem_dt = \"fast\"\n", "dem_dt", {"time.dem_dt", "\"auto\""});
+}
+
+TEST(ConfigErrors, MissingMeshFileKey) {
+    const std::string content = "[gas]\ndensity = 1.2\n\n[mesh]\nsize = 0.003\n";
+    expectBadLine("no_file.toml", content, "[mesh]", {"[mesh]", "'file'"});
+}
+
+TEST(ConfigErrors, MissingMeshSection) {
+    expectError(writeFile(scratch(), "no_mesh.toml", "[gas]\ndensity = 1.2\n"), 0, {"[mesh]"});
+}
+
+TEST(ConfigErrors, BadMeshExtension) {
+    expectBadLine("mesh_ext.toml", "[mesh]\nfile = \"bed.stl\"\n", "file", {"mesh.file", ".geo or .msh"});
+}
+
+TEST(ConfigErrors, MissingRequiredParticleKey) {
+    const std::string content = minimal + "[particles]\ncount = 10\nfill = \"below 0.1\"\n";
+    expectBadLine("no_d.toml", content, "[particles]", {"[particles]", "'diameter'"});
+}
+
+TEST(ConfigErrors, VelocityInletWithBothVelocities) {
+    const std::string content =
+        minimal + "[boundary.inlet]\ntype = \"velocity_inlet\"\nvelocity = [0, 0, 1]\nnormal_velocity = 1.0\n";
+    expectBadLine("both.toml", content, "[boundary.inlet]", {"boundary.inlet", "exactly one of 'velocity'"});
+}
+
+TEST(ConfigErrors, VelocityInletWithoutVelocity) {
+    expectBadLine("neither.toml", minimal + "[boundary.inlet]\ntype = \"velocity_inlet\"\n", "[boundary.inlet]",
+                  {"boundary.inlet", "normal_velocity"});
+}
+
+TEST(ConfigErrors, MassFlowInletWithoutMassFlow) {
+    expectBadLine("mass_flow.toml", minimal + "[boundary.bottom]\ntype = \"mass_flow_inlet\"\n", "[boundary.bottom]",
+                  {"[boundary.bottom]", "'mass_flow'"});
+}
+
+TEST(ConfigErrors, KeyOfAnotherBoundaryType) {
+    expectBadLine("wall_velocity.toml", minimal + "[boundary.walls]\ntype = \"wall\"\nvelocity = [0, 0, 1]\n", "velocity",
+                  {"boundary.walls.velocity", "applies only when type is \"velocity_inlet\"", "\"wall\""});
+}
+
+TEST(ConfigErrors, SmoothingKeyWithoutSmoothing) {
+    expectBadLine("cluster.toml", minimal + "[gas]\n" + particlesBlock + "[coupling]\ncluster_cells = 16\n", "cluster_cells",
+                  {"coupling.cluster_cells", "smoothing is \"cell_clusters\""});
+}
+
+TEST(ConfigErrors, CouplingNeedsGasAndParticles) {
+    expectBadLine("coupling.toml", minimal + particlesBlock + "[coupling]\ndrag = \"ergun\"\n", "[coupling]",
+                  {"[coupling]", "needs both a [gas] and a [particles]"});
+}
+
+TEST(ConfigErrors, PressureDropNamesUnknownProbe) {
+    const std::string content = minimal +
+                                "[[output.probe]]\nname = \"p0\"\npoint = [0, 0, 0]\n"
+                                "[[output.probe]]\nname = \"p36\"\npoint = [0, 0, 0.36]\n"
+                                "[[output.pressure_drop]]\nname = \"bed\"\nfrom = \"p0\"\nto = \"p63\"\n";
+    expectBadLine("drop.toml", content, "to = ", {"output.pressure_drop[1].to", "\"p63\"", "did you mean 'p36'?"});
+}
+
+TEST(ConfigErrors, DuplicateProbeName) {
+    const std::string content = minimal + "[[output.probe]]\nname = \"p0\"\npoint = [0, 0, 0]\n"
+                                          "[[output.probe]]\nname = \"p0\"\npoint = [0, 0, 1]\n";
+    const fs::path file = writeFile(scratch(), "probes.toml", content);
+    expectError(file, lineOf(content, "[[output.probe]]\nname = \"p0\"\npoint = [0, 0, 1]") + 1,
+                {"output.probe[2].name", "duplicate"});
+}
+
+TEST(ConfigErrors, StatisticsAfterEnd) {
+    expectBadLine("window.toml", minimal + "[time]\nend = 2.0\n[output]\nstatistics_from = 5.0\n", "statistics_from",
+                  {"output.statistics_from", "time.end"});
+}
+
+TEST(ConfigErrors, RestitutionScalingWithoutPositiveArgument) {
+    // e0 = 0.5, l = 10, eps_C = 0: 1 + (0.25 - 1) * 10 = -6.5 <= 0.
+    const std::string content = minimal + particlesBlock +
+                                "restitution = 0.5\n[coarse_graining]\nscale_factor = 10\ncontact_scaling = \"restitution\"\n"
+                                "parcel_voidage = 0.0\n";
+    expectBadLine("lu.toml", content, "scale_factor", {"coarse_graining.scale_factor", "<= 0"});
+}
+
+TEST(ConfigErrors, BadFillRegion) {
+    const std::string content = minimal + "[particles]\ndiameter = 1e-3\ncount = 10\nfill = \"box [0,0,0]\"\n";
+    expectBadLine("fill.toml", content, "fill", {"particles.fill", "box [x0,y0,z0] [x1,y1,z1]"});
+}
+
+TEST(ConfigErrors, OverlappingEmmsBands) {
+    const std::string band = "a = [1, 0, 0, 0]\nb = [0, 0, 0, 0]\nc = [0, 0, 0, 0]\n";
+    const std::string content = minimal + "[gas]\n" + particlesBlock + "[coupling]\ndrag_correction = \"table\"\n" +
+                                "[[coupling.emms_band]]\nvoidage_min = 0.6\nvoidage_max = 0.8\n" + band +
+                                "[[coupling.emms_band]]\nvoidage_min = 0.7\nvoidage_max = 0.9\n" + band;
+    const fs::path file = writeFile(scratch(), "bands.toml", content);
+    expectError(file, lineOf(content, "voidage_min = 0.7") - 1, {"coupling.emms_band[2]", "overlaps"});
+}
+
+TEST(ConfigErrors, MissingFile) {
+    const fs::path file = scratch() / "absent.toml";
+    expectError(file, 0, {"no such file"});
+}
+
+TEST(ConfigErrors, FolderWithoutCaseToml) {
+    const fs::path dir = scratch() / "empty_case";
+    fs::create_directories(dir);
+    const std::string message = errorOf(dir);
+    EXPECT_EQ(message.rfind(dir.string(), 0), 0u) << message;
+    EXPECT_NE(message.find("no case.toml"), std::string::npos) << message;
+}
