@@ -9,6 +9,7 @@
 #include <toml++/toml.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -52,10 +53,10 @@ private:
 std::string nodeTypeName(const toml::node& node) {
     switch (node.type()) {
     case toml::node_type::table: return "a table";
-    case toml::node_type::array: return "an array";
+    case toml::node_type::array: return fmt::format("an array of {} elements", node.as_array()->size());
     case toml::node_type::string: return fmt::format("the string \"{}\"", node.as_string()->get());
     case toml::node_type::integer: return fmt::format("the integer {}", node.as_integer()->get());
-    case toml::node_type::floating_point: return fmt::format("the float {}", node.as_floating_point()->get());
+    case toml::node_type::floating_point: return fmt::format("the float {}", node.as_floating_point()->get());  // inf, nan too
     case toml::node_type::boolean: return node.as_boolean()->get() ? "the boolean true" : "the boolean false";
     case toml::node_type::date: return "a date";
     case toml::node_type::time: return "a time";
@@ -702,33 +703,57 @@ Values outputValues(const OutputParams& output) {
     return {{"vtk_interval", output.vtkInterval}, {"statistics_from", output.statisticsFrom}};
 }
 
-void insertValue(toml::table& table, const std::string& name, const ConfigValue& value) {
-    struct Inserter {
-        toml::table& table;
-        const std::string& name;
-        void operator()(double number) const { table.insert_or_assign(name, number); }
-        void operator()(long long number) const { table.insert_or_assign(name, static_cast<int64_t>(number)); }
-        void operator()(bool flag) const { table.insert_or_assign(name, flag); }
-        void operator()(const std::string& text) const { table.insert_or_assign(name, text); }
-        void operator()(const std::array<double, 3>& v) const { table.insert_or_assign(name, toml::array{v[0], v[1], v[2]}); }
-        void operator()(const std::array<double, 4>& v) const {
-            table.insert_or_assign(name, toml::array{v[0], v[1], v[2], v[3]});
-        }
-    };
-    std::visit(Inserter{table, name}, value);
+// TOML text of one value. Floats are written in their shortest round-trip form (toml++'s own writer
+// uses 17 digits, which reads 0.3 back exactly but prints 0.29999999999999999).
+std::string tomlNumber(double number) {
+    std::string text = fmt::format("{}", number);
+    if (text.find_first_of(".eEn") == std::string::npos) text += ".0";  // "3" would read back as an integer
+    return text;
 }
 
-// Only the keys that apply (their condition holds) and that have a value: exactly what loadConfig accepts.
-toml::table tableOf(const std::string& schemaPath, const Values& values) {
+std::string tomlValue(const ConfigValue& value) {
+    struct Writer {
+        std::string operator()(double number) const { return tomlNumber(number); }
+        std::string operator()(long long number) const { return std::to_string(number); }
+        std::string operator()(bool flag) const { return flag ? "true" : "false"; }
+        std::string operator()(const std::string& text) const {
+            std::ostringstream quoted;
+            quoted << toml::value<std::string>(text);  // toml++ does the quoting and escaping
+            return quoted.str();
+        }
+        std::string operator()(const std::array<double, 3>& v) const { return list(v.begin(), v.end()); }
+        std::string operator()(const std::array<double, 4>& v) const { return list(v.begin(), v.end()); }
+        static std::string list(const double* begin, const double* end) {
+            std::vector<std::string> items;
+            for (auto it = begin; it != end; ++it) items.push_back(tomlNumber(*it));
+            return fmt::format("[{}]", fmt::join(items, ", "));
+        }
+    };
+    return std::visit(Writer{}, value);
+}
+
+std::string tomlKey(const std::string& name) {
+    const bool bare = !name.empty() && std::all_of(name.begin(), name.end(), [](char c) {
+        return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-';
+    });
+    return bare ? name : tomlValue(name);
+}
+
+// One table: its header, then the keys that apply (their condition holds) and have a value, in schema
+// order with their units: exactly what loadConfig accepts.
+void writeTable(std::ostringstream& out, const std::string& header, const std::string& schemaPath, const Values& values) {
     const SectionSchema* schema = findSection(schemaPath);
     if (!schema) throw std::logic_error("resolvedToml: no schema for " + schemaPath);
-    toml::table table;
-    for (const auto& [name, value] : values) {
-        const KeySchema* key = findKey(*schema, name);
-        if (!key) throw std::logic_error("resolvedToml: " + schemaPath + "." + name + " is not in the schema");
-        if (holds(values, key->appliesWhen)) insertValue(table, name, value);
+    for (const auto& [name, value] : values)
+        if (!findKey(*schema, name)) throw std::logic_error("resolvedToml: " + schemaPath + "." + name + " is not in the schema");
+    out << "\n" << header << "\n";
+    for (const auto& key : schema->keys) {
+        auto found = values.find(key.name);
+        if (found == values.end() || !holds(values, key.appliesWhen)) continue;
+        const std::string line = key.name + " = " + tomlValue(found->second);
+        if (key.unit.empty() || key.unit == "-") out << line << "\n";
+        else out << fmt::format("{:<40} # [{}]\n", line, key.unit);
     }
-    return table;
 }
 
 } // namespace
@@ -778,50 +803,34 @@ CaseParams loadConfig(const std::filesystem::path& caseOrToml, const std::vector
 }
 
 std::string resolvedToml(const CaseParams& params) {
-    toml::table root;
-    root.insert("case", tableOf("case", {{"name", params.name}}));
-    root.insert("mesh", tableOf("mesh", meshValues(params.mesh)));
-    if (!params.boundaries.empty()) {
-        toml::table boundaries;
-        for (const auto& boundary : params.boundaries) boundaries.insert(boundary.name, tableOf("boundary", boundaryValues(boundary)));
-        root.insert("boundary", std::move(boundaries));
-    }
-    if (params.gas) root.insert("gas", tableOf("gas", gasValues(*params.gas)));
+    std::ostringstream out;
+    out << "# Resolved configuration of case '" << params.name << "': every key with the value in effect.\n";
+    writeTable(out, "[case]", "case", {{"name", params.name}});
+    writeTable(out, "[mesh]", "mesh", meshValues(params.mesh));
+    for (const auto& boundary : params.boundaries)
+        writeTable(out, "[boundary." + tomlKey(boundary.name) + "]", "boundary", boundaryValues(boundary));
+    if (params.gas) writeTable(out, "[gas]", "gas", gasValues(*params.gas));
     if (params.particles) {
-        root.insert("particles", tableOf("particles", particleValues(*params.particles)));
-        root.insert("coarse_graining", tableOf("coarse_graining", coarseGrainingValues(params.coarseGraining)));
+        writeTable(out, "[particles]", "particles", particleValues(*params.particles));
+        writeTable(out, "[coarse_graining]", "coarse_graining", coarseGrainingValues(params.coarseGraining));
     }
     if (params.gas && params.particles) {
         const Values values = couplingValues(params.coupling);
-        toml::table coupling = tableOf("coupling", values);
-        if (holds(values, findSection("coupling.emms_band")->appliesWhen) && !params.coupling.emmsBands.empty()) {
-            toml::array bands;
+        writeTable(out, "[coupling]", "coupling", values);
+        if (holds(values, findSection("coupling.emms_band")->appliesWhen))
             for (const auto& band : params.coupling.emmsBands)
-                bands.push_back(tableOf("coupling.emms_band", {{"voidage_min", band.voidageMin}, {"voidage_max", band.voidageMax},
-                                                               {"a", band.a}, {"b", band.b}, {"c", band.c}}));
-            coupling.insert("emms_band", std::move(bands));
-        }
-        root.insert("coupling", std::move(coupling));
+                writeTable(out, "[[coupling.emms_band]]", "coupling.emms_band",
+                           {{"voidage_min", band.voidageMin}, {"voidage_max", band.voidageMax}, {"a", band.a}, {"b", band.b},
+                            {"c", band.c}});
     }
-    root.insert("time", tableOf("time", timeValues(params.time)));
-    toml::table output = tableOf("output", outputValues(params.output));
-    if (!params.output.probes.empty()) {
-        toml::array probes;
-        for (const auto& probe : params.output.probes)
-            probes.push_back(tableOf("output.probe", {{"name", probe.name}, {"point", probe.point}}));
-        output.insert("probe", std::move(probes));
-    }
-    if (!params.output.pressureDrops.empty()) {
-        toml::array drops;
-        for (const auto& drop : params.output.pressureDrops)
-            drops.push_back(tableOf("output.pressure_drop", {{"name", drop.name}, {"from", drop.from}, {"to", drop.to}}));
-        output.insert("pressure_drop", std::move(drops));
-    }
-    root.insert("output", std::move(output));
-
-    std::ostringstream text;
-    text << "# Resolved configuration of case '" << params.name << "': every key with its value in effect.\n" << root << "\n";
-    return text.str();
+    writeTable(out, "[time]", "time", timeValues(params.time));
+    writeTable(out, "[output]", "output", outputValues(params.output));
+    for (const auto& probe : params.output.probes)
+        writeTable(out, "[[output.probe]]", "output.probe", {{"name", probe.name}, {"point", probe.point}});
+    for (const auto& drop : params.output.pressureDrops)
+        writeTable(out, "[[output.pressure_drop]]", "output.pressure_drop",
+                   {{"name", drop.name}, {"from", drop.from}, {"to", drop.to}});
+    return out.str();
 }
 
 } // namespace cgdem::io

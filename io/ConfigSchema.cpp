@@ -1,5 +1,7 @@
 #include "io/ConfigSchema.hpp"
 
+#include "io/NearestName.hpp"
+
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
@@ -134,8 +136,8 @@ std::vector<SectionSchema> buildSchema() {
                       "Number of primary particles (or parcels, see count_of).")),
          key("count_of", VT::String, std::string("particles"), oneOf({"particles", "parcels"}), "",
              "Whether count is primary particles (divided by l^3) or parcels."),
-         required(key("fill", VT::String, std::nullopt, textCheck(checkFill, "box [x0,y0,z0] [x1,y1,z1] | below <z>"), "m",
-                      "Insertion region.")),
+         required(key("fill", VT::String, std::nullopt, textCheck(checkFill, "box [x0,y0,z0] [x1,y1,z1] | below <z>"), "",
+                      "Insertion region, coordinates in metres.")),
          key("contact", VT::String, std::string("hertz_mindlin"), oneOf({"hertz_mindlin", "linear_spring_dashpot"}), "",
              "Normal contact model."),
          key("youngs_modulus", VT::Float, 1e7, positive(), "Pa", "Young's modulus."),
@@ -175,7 +177,7 @@ std::vector<SectionSchema> buildSchema() {
              "Voidage smoothing."),
          key("cluster_size", VT::Float, 0.0, nonNegative(), "m",
              "cell_clusters: cluster edge length; 0 = use cluster_cells.", clusters),
-         key("cluster_cells", VT::Integer, 8LL, range(atLeast(1.0)), "", "cell_clusters: cells per cluster.", clusters),
+         key("cluster_cells", VT::Integer, 8LL, range(atLeast(1.0), atMost(std::numeric_limits<int>::max())), "", "cell_clusters: cells per cluster.", clusters),
          required(key("bandwidth", VT::Float, std::nullopt, positive(), "m",
                       "diffusion: Gaussian bandwidth b = sqrt(4 D T).", when("smoothing", {"diffusion"}))),
          // 0.35 sits just under random close packing (0.36) so packed beds are untouched while a
@@ -255,7 +257,7 @@ std::vector<const SectionSchema*> childSections(const std::string& path) {
 
 std::string describeType(ValueType type) {
     switch (type) {
-    case ValueType::Float: return "a float";
+    case ValueType::Float: return "a finite float";
     case ValueType::Integer: return "an integer";
     case ValueType::Boolean: return "a boolean";
     case ValueType::String: return "a string";
@@ -283,7 +285,12 @@ std::optional<std::string> validationError(const KeySchema& key, const ConfigVal
         if (key.type == ValueType::FloatOrAuto) return std::nullopt;  // "auto", checked by the reader's type pass
         if (!validator.choices.empty() &&
             std::find(validator.choices.begin(), validator.choices.end(), *text) == validator.choices.end())
-            return fmt::format("unknown name \"{}\"; valid: \"{}\"", *text, fmt::join(validator.choices, "\", \""));
+        {
+            const auto nearest = nearestName(*text, validator.choices);
+            return fmt::format("unknown name \"{}\"{}; valid: \"{}\"", *text,
+                               nearest ? fmt::format(" (did you mean \"{}\"?)", *nearest) : "",
+                               fmt::join(validator.choices, "\", \""));
+        }
         if (validator.text) return validator.text(*text);
         return std::nullopt;
     }

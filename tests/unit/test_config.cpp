@@ -11,6 +11,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -256,7 +257,11 @@ TEST(Config, ResolvedTomlRoundTripsExactly) {
     EXPECT_EQ(resolvedToml(reloaded), resolved);
 
     // A config that leans on defaults round-trips too, and its resolved form spells the defaults out.
-    const CaseParams sparse = loadConfig(writeFile(dir, "sparse.toml", minimal + "[gas]\n" + particlesBlock));
+    // Mesh group names need not be bare TOML keys.
+    const CaseParams sparse = loadConfig(
+        writeFile(dir, "sparse.toml", minimal + "[boundary.\"side wall\"]\ntype = \"slip_wall\"\n[gas]\n" + particlesBlock));
+    ASSERT_EQ(sparse.boundaries.size(), 1u);
+    EXPECT_EQ(sparse.boundaries[0].name, "side wall");
     const std::string sparseResolved = resolvedToml(sparse);
     EXPECT_NE(sparseResolved.find("youngs_modulus"), std::string::npos);
     EXPECT_NE(sparseResolved.find("dem_dt = 'auto'"), std::string::npos) << sparseResolved;
@@ -360,7 +365,7 @@ TEST(Config, BadOverridesNameTheOverride) {
     expectOverrideError("foo.bar=1", {"unknown key 'foo.bar'"});
     expectOverrideError("coarse_graining.scale_facter=3", {"unknown key", "did you mean 'scale_factor'?"});
     expectOverrideError("coarse_graining.scale_factor=0.5", {"coarse_graining.scale_factor", "1 <= scale_factor"});
-    expectOverrideError("gas.density=abc", {"gas.density", "expected a float", "\"abc\""});
+    expectOverrideError("gas.density=abc", {"gas.density", "expected a finite float", "\"abc\""});
     expectOverrideError("particles.contact=hertz", {"particles.contact", "hertz_mindlin", "linear_spring_dashpot"});
     expectOverrideError("output.probe.name=x", {"[[output.probe]]"});
     expectOverrideError("boundary.inlet=1", {"boundary.<name>.<key>"});
@@ -430,7 +435,7 @@ TEST(ConfigErrors, SyntaxError) {
 
 TEST(ConfigErrors, WrongTypeStringForFloat) {
     expectBadLine("type_string.toml", minimal + "[gas]\ndensity = \"heavy\"\n", "density",
-                  {"gas.density", "expected a float", "got the string \"heavy\""});
+                  {"gas.density", "expected a finite float", "got the string \"heavy\""});
 }
 
 TEST(ConfigErrors, WrongTypeIntegerForBoolean) {
@@ -445,11 +450,11 @@ TEST(ConfigErrors, WrongTypeFloatForInteger) {
 
 TEST(ConfigErrors, WrongVectorLength) {
     const std::string content = minimal + "[boundary.inlet]\ntype = \"velocity_inlet\"\nvelocity = [0, 1.2]\n";
-    expectBadLine("vector.toml", content, "velocity =", {"boundary.inlet.velocity", "array of 3 numbers"});
+    expectBadLine("vector.toml", content, "velocity =", {"boundary.inlet.velocity", "array of 3 numbers", "array of 2 elements"});
 }
 
 TEST(ConfigErrors, NonFiniteFloat) {
-    expectBadLine("inf.toml", minimal + "[gas]\nviscosity = inf\n", "viscosity", {"gas.viscosity", "expected a float"});
+    expectBadLine("inf.toml", minimal + "[gas]\nviscosity = inf\n", "viscosity", {"gas.viscosity", "expected a finite float", "inf"});
 }
 
 TEST(ConfigErrors, NonTableWhereTableExpected) {
@@ -506,7 +511,7 @@ TEST(ConfigErrors, UnknownContactModel) {
 
 TEST(ConfigErrors, UnknownDragLaw) {
     expectBadLine("drag.toml", minimal + "[gas]\n" + particlesBlock + "[coupling]\ndrag = \"gidaspo\"\n", "drag =",
-                  {"coupling.drag", "gidaspow", "beetstra"});
+                  {"coupling.drag", "did you mean \"gidaspow\"?", "beetstra"});
 }
 
 TEST(ConfigErrors, UnknownBoundaryType) {
@@ -621,4 +626,38 @@ TEST(ConfigErrors, FolderWithoutCaseToml) {
     const std::string message = errorOf(dir);
     EXPECT_EQ(message.rfind(dir.string(), 0), 0u) << message;
     EXPECT_NE(message.find("no case.toml"), std::string::npos) << message;
+}
+
+// Mangled versions of a good config (each line dropped, the file cut at many points, each value replaced
+// by a string) either load or throw InputError: never another exception, never a crash.
+TEST(ConfigErrors, MangledConfigsOnlyEverThrowInputError) {
+    const fs::path dir = scratch();
+    std::vector<std::string> lines;
+    std::istringstream stream(fullConfig);
+    for (std::string line; std::getline(stream, line);) lines.push_back(line);
+    std::vector<std::string> variants;
+    for (std::size_t drop = 0; drop < lines.size(); ++drop) {
+        std::string text, mangled;
+        for (std::size_t i = 0; i < lines.size(); ++i) {
+            if (i != drop) text += lines[i] + "\n";
+            const auto equals = lines[i].find(" = ");
+            mangled += (i == drop && equals != std::string::npos ? lines[i].substr(0, equals) + " = \"x\"" : lines[i]) + "\n";
+        }
+        variants.push_back(text);
+        variants.push_back(mangled);
+    }
+    for (std::size_t cut = 1; cut < fullConfig.size(); cut += 13) variants.push_back(fullConfig.substr(0, cut));
+    int failures = 0;
+    for (std::size_t i = 0; i < variants.size(); ++i) {
+        const fs::path file = writeFile(dir, "case.toml", variants[i]);
+        try {
+            loadConfig(file);
+        } catch (const InputError& error) {
+            ++failures;
+            EXPECT_EQ(std::string(error.what()).rfind(file.string() + ":", 0), 0u) << error.what();
+        } catch (const std::exception& error) {
+            ADD_FAILURE() << "variant " << i << " threw a non-input error: " << error.what() << "\n" << variants[i];
+        }
+    }
+    EXPECT_GT(failures, static_cast<int>(variants.size()) / 2);  // most mangling must be caught
 }
