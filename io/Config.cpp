@@ -788,10 +788,10 @@ CaseParams loadConfig(const std::filesystem::path& caseOrToml, const std::vector
 
     Section& gasSection = resolved.tables.at("gas");
     Section& particleSection = resolved.tables.at("particles");
+    // Absent [gas] / [particles] were resolved from defaults only to keep one code path: nothing to read.
     const bool hasGas = root.contains("gas"), hasParticles = root.contains("particles");
     if (hasGas) params.gas = readGas(gasSection);
     if (hasParticles) params.particles = readParticles(particleSection);
-    // An absent optional section was resolved from defaults only to keep one code path; nothing to read.
     params.coarseGraining = readCoarseGraining(resolved.tables.at("coarse_graining"), params.particles);
     auto bands = takeArray(resolved, "coupling.emms_band");
     params.coupling = readCoupling(resolved.tables.at("coupling"), bands, hasGas && hasParticles);
