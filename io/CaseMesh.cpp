@@ -20,7 +20,7 @@ mesh::Mesh loadMeshFile(const std::filesystem::path& file, double size, const st
 std::shared_ptr<const mesh::Mesh> loadCaseMesh(const CaseParams& params) {
     const std::filesystem::path file = params.mesh.file.is_absolute() ? params.mesh.file : params.caseDir / params.mesh.file;
     auto result = std::make_shared<mesh::Mesh>(loadMeshFile(file, params.mesh.size, params.mesh.elements, params.mesh.renumber));
-    const std::string config = params.configFile.filename().string();
+    const std::string config = params.configFile.string();
     for (const BoundaryParams& b : params.boundaries)
         if (result->findPatch(b.name) < 0) {
             std::string names;

@@ -24,8 +24,25 @@ TimeStepping chooseTimeStepping(const CaseParams& params, std::optional<double> 
     return t;
 }
 
+namespace {
+// A section the config enables but no registered effect simulates would be silently ignored: refuse it.
+void requireEffectsFor(const CaseParams& params, const Scene& scene) {
+    auto any = [&](const std::string& prefix) {
+        for (const Effect* e : scene.effects) if (e->name.rfind(prefix, 0) == 0) return true;
+        return false;
+    };
+    if (params.particles && !any("dem."))
+        throw std::invalid_argument(params.configFile.filename().string() + ": [particles] is set but this build registers no DEM effect to simulate it");
+    if (params.gas && !any("gas."))
+        throw std::invalid_argument(params.configFile.filename().string() + ": [gas] is set but this build registers no gas effect to simulate it");
+    if (params.gas && params.particles && !any("coupling."))
+        throw std::invalid_argument(params.configFile.filename().string() + ": [gas] and [particles] are set but this build registers no coupling effect between them");
+}
+} // namespace
+
 Simulation::Simulation(const CaseParams& params, std::shared_ptr<const mesh::Mesh> mesh, const EffectRegistry& registry)
     : params_(params), scene_(Scene::fromParams(params, registry)) {
+    requireEffectsFor(params_, scene_);
     state_.params = &params_;
     state_.mesh = std::move(mesh);
     state_.memory.push_back({"mesh", [m = state_.mesh] { return m ? m->memoryBytes() : std::size_t(0); }});
