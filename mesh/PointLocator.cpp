@@ -103,6 +103,11 @@ int exactNormalComponent(const Vec3& a, const Vec3& b, const Vec3& c, int i) {
 // has the right sign (Shewchuk's orient3d bound is 7.8e-16; this leaves a wide margin).
 constexpr double kFilter = 1e-14;
 
+// Bins per cell of the background grid (at most 2^24 bins in all). On a 100k-cell jittered tet box one bin
+// per cell lists ~26 candidates per bin (a tetrahedron's box holds about six tetrahedra); four or eight
+// bins per cell only bring that to 18 or 15 and were not faster (tests/bench/bench_point_location.cpp).
+constexpr double kBinsPerCell = 1.0;
+
 // Largest deviation of a face's points from its plane (centre, area vector) [m].
 double faceWarp(const Mesh& mesh, Index f) {
     const Index begin = mesh.facePointOffsets[f], end = mesh.facePointOffsets[f + 1];
@@ -160,7 +165,7 @@ PointLocator::PointLocator(const Mesh& mesh) : mesh_(mesh) {
         });
     }
 
-    // Background grid over the bounding box of all cell boxes: about one bin per cell, at most 2^24 bins.
+    // Background grid over the bounding box of all cell boxes: kBinsPerCell bins per cell, at most 2^24 bins.
     Vec3 lower = Vec3::Constant(std::numeric_limits<double>::infinity());
     Vec3 upper = -lower;
     for (Index c = 0; c < nCells; ++c) {
@@ -171,7 +176,7 @@ PointLocator::PointLocator(const Mesh& mesh) : mesh_(mesh) {
     perturbationCentre_ = 0.5 * (lower + upper);
     gridLower_ = lower;
     const Vec3 extent = (upper - lower).cwiseMax(Vec3::Constant(1e-300));
-    const double targetBins = std::clamp(static_cast<double>(nCells), 1.0, 16777216.0);
+    const double targetBins = std::clamp(kBinsPerCell * static_cast<double>(nCells), 1.0, 16777216.0);
     double binSize = std::cbrt(extent.prod() / targetBins);
     for (int attempt = 0; attempt < 64; ++attempt) {
         double total = 1.0;
