@@ -5,6 +5,7 @@
 #include "mesh/GmshReader.hpp"
 #include "mesh/InputError.hpp"
 #include "mesh/MeshBuilder.hpp"
+#include "mesh/Renumbering.hpp"
 
 namespace cgdem::io {
 
@@ -12,9 +13,11 @@ mesh::Mesh loadMeshFile(const std::filesystem::path& file, double size, const st
     mesh::GmshOptions options;
     options.size = size;
     options.elements = elements;
-    mesh::RawMesh raw = mesh::readGmsh(file, options);
-    (void)renumber;
-    return mesh::buildMesh(raw);
+    const mesh::RawMesh raw = mesh::readGmsh(file, options);
+    if (!renumber) return mesh::buildMesh(raw);
+    // Reverse Cuthill-McKee needs the cell graph, so address once, permute the element soup, address again.
+    const mesh::Mesh first = mesh::buildMesh(raw);
+    return mesh::buildMesh(mesh::renumberCells(raw, mesh::reverseCuthillMcKee(first)));
 }
 
 std::shared_ptr<const mesh::Mesh> loadCaseMesh(const CaseParams& params) {

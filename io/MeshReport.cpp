@@ -8,6 +8,7 @@
 #include "io/CaseMesh.hpp"
 #include "io/Config.hpp"
 #include "io/VtkWriter.hpp"
+#include "mesh/CellClusters.hpp"
 #include "mesh/MeshQuality.hpp"
 
 namespace cgdem::io {
@@ -16,6 +17,9 @@ void reportMesh(const std::filesystem::path& caseOrMesh, const MeshReportOptions
     const std::string ext = caseOrMesh.extension().string();
     std::string name;
     mesh::Mesh mesh;
+    // Clusters shown in mesh.vtu: the case's cell-cluster target when it has one, else 8 cells (Jurtz et al.
+    // 2020 used 8-cell clusters).
+    mesh::ClusterTarget clusterTarget = mesh::ClusterCellCount{8};
     if (ext == ".msh" || ext == ".geo") {
         name = caseOrMesh.stem().string();
         mesh = loadMeshFile(caseOrMesh, options.size, "auto", false);
@@ -25,7 +29,10 @@ void reportMesh(const std::filesystem::path& caseOrMesh, const MeshReportOptions
         name = params.name;
         const auto file = params.mesh.file.is_absolute() ? params.mesh.file : params.caseDir / params.mesh.file;
         mesh = loadMeshFile(file, params.mesh.size, params.mesh.elements, params.mesh.renumber);
+        if (params.coupling.clusterSize > 0.0) clusterTarget = mesh::ClusterEdgeLength{params.coupling.clusterSize};
+        else clusterTarget = mesh::ClusterCellCount{static_cast<double>(params.coupling.clusterCells)};
     }
+    const mesh::CellClusters clusters = mesh::makeCellClusters(mesh, clusterTarget);
     const mesh::MeshQuality quality = mesh::computeQuality(mesh);
 
     std::map<std::string, long> byType;
@@ -52,13 +59,17 @@ void reportMesh(const std::filesystem::path& caseOrMesh, const MeshReportOptions
                     {"min_volume_m3", quality.minVolume},
                     {"max_volume_m3", quality.maxVolume}};
     j["memory_bytes"] = mesh.memoryBytes();
+    j["clusters"] = {{"count", clusters.clusterCount},
+                     {"mean_cells", double(mesh.nCells()) / clusters.clusterCount},
+                     {"target_cells", mesh::cellsPerCluster(mesh, clusterTarget)}};
 
     const std::filesystem::path outDir = options.outDir.empty() ? std::filesystem::path("out") / name : options.outDir;
     std::filesystem::create_directories(outDir);
     writeCellsVtu(outDir / "mesh.vtu", mesh,
                   {{"volume", 1, mesh.cellVolumes.data()},
                    {"non_orthogonality", 1, quality.cellNonOrthogonality.data()},
-                   {"aspect_ratio", 1, quality.cellAspectRatio.data()}});
+                   {"aspect_ratio", 1, quality.cellAspectRatio.data()},
+                   {"cluster_id", 1, clusters.clusterOfCell.data()}});
     j["vtu"] = (outDir / "mesh.vtu").string();
 
     if (options.json) {
@@ -78,6 +89,8 @@ void reportMesh(const std::filesystem::path& caseOrMesh, const MeshReportOptions
                        quality.maxNonOrthogonality, quality.meanNonOrthogonality, quality.maxSkewness, quality.maxAspectRatio);
     out << fmt::format("  cell volume min {:.4g} max {:.4g} m3; memory {:.1f} MB ({:.0f} B per cell)\n", quality.minVolume,
                        quality.maxVolume, mesh.memoryBytes() / 1e6, double(mesh.memoryBytes()) / mesh.nCells());
+    out << fmt::format("  cell clusters {} (mean {:.2f} cells, target {:.2f})\n", clusters.clusterCount,
+                       double(mesh.nCells()) / clusters.clusterCount, mesh::cellsPerCluster(mesh, clusterTarget));
     out << "  wrote " << (outDir / "mesh.vtu").string() << "\n";
 }
 
