@@ -1,4 +1,5 @@
 #include "mesh/CellClusters.hpp"
+#include "mesh/QuietStdout.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -58,6 +59,7 @@ std::vector<idx_t> metisPartition(const Mesh& mesh, idx_t nParts) {
     options[METIS_OPTION_SEED] = kMetisSeed;
     idx_t edgeCut = 0;
     std::vector<idx_t> part(nVertices, 0);
+    QuietStdout quiet;   // METIS prints refinement warnings to stdout
     const int status = METIS_PartGraphKway(&nVertices, &nConstraints, graph.xadj.data(), graph.adjncy.data(), nullptr,
                                            nullptr, nullptr, &nParts, nullptr, nullptr, options, &edgeCut, part.data());
     if (status != METIS_OK)

@@ -1,10 +1,5 @@
 #include "mesh/GmshReader.hpp"
 
-#include <fcntl.h>
-#include <unistd.h>
-
-#include <cstdio>
-
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -18,6 +13,7 @@
 
 #include "mesh/InputError.hpp"
 #include "mesh/MshPrecheck.hpp"
+#include "mesh/QuietStdout.hpp"
 
 namespace cgdem::mesh {
 namespace {
@@ -173,18 +169,7 @@ private:
         // gmsh 4.8's 3-D recombination prints straight to stdout past General.Terminal; keep our stdout
         // (e.g. `cgdem mesh --json`) clean while it meshes.
         call("mesh the geometry", [] {
-            std::fflush(stdout);
-            const int saved = ::dup(STDOUT_FILENO);
-            const int devNull = ::open("/dev/null", O_WRONLY);
-            if (saved >= 0 && devNull >= 0) ::dup2(devNull, STDOUT_FILENO);
-            struct Restore {
-                int saved, devNull;
-                ~Restore() {
-                    std::fflush(stdout);
-                    if (saved >= 0) { ::dup2(saved, STDOUT_FILENO); ::close(saved); }
-                    if (devNull >= 0) ::close(devNull);
-                }
-            } restore{saved, devNull};
+            QuietStdout quiet;
             gmsh::model::mesh::generate(3);
         });
     }

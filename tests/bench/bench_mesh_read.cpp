@@ -4,7 +4,7 @@
 // resident size belongs to that run:
 //   build/bench/bench_mesh_read --threads 1   and   --threads 2
 // The .msh is generated once from cases/rect_bed/rect_bed.geo (tetrahedra, --size, default 4.6 mm ≈ 1 M
-// cells) into --cache (default build/bench/cache) and reused.
+// cells) with the gmsh API into --cache (default build/bench/cache) and reused.
 #include <sys/resource.h>
 
 #include <chrono>
@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <string>
 
+#include <gmsh.h>
 #include <tbb/global_control.h>
 
 #include "mesh/GmshReader.hpp"
@@ -45,10 +46,17 @@ int main(int argc, char** argv) {
     const auto msh = cache / ("rect_bed_tet_" + std::to_string(static_cast<int>(size * 1e5)) + ".msh");
     if (!std::filesystem::exists(msh)) {
         std::printf("generating %s (once) ...\n", msh.string().c_str());
-        std::string command = "gmsh -3 -format msh41 -bin -setnumber Parameters/hexahedra 0 -setnumber Parameters/size " +
-                              std::to_string(size) + " " + (std::filesystem::path(CGDEM_SOURCE_DIR) / "cases/rect_bed/rect_bed.geo").string() +
-                              " -o " + msh.string() + " > /dev/null";
-        if (std::system(command.c_str()) != 0) { std::fprintf(stderr, "gmsh failed (is the gmsh binary installed?)\n"); return 1; }
+        // Meshed with the gmsh API (the reader's own ONELAB parameters) and written as binary .msh 4.1.
+        gmsh::initialize();
+        gmsh::option::setNumber("General.Terminal", 0);
+        gmsh::onelab::setNumber("Parameters/size", {size});
+        gmsh::onelab::setNumber("Parameters/hexahedra", {0.0});
+        gmsh::open((std::filesystem::path(CGDEM_SOURCE_DIR) / "cases/rect_bed/rect_bed.geo").string());
+        gmsh::model::mesh::generate(3);
+        gmsh::option::setNumber("Mesh.MshFileVersion", 4.1);
+        gmsh::option::setNumber("Mesh.Binary", 1);
+        gmsh::write(msh.string());
+        gmsh::finalize();
     }
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
     const double baseline = peakMegabytes();
