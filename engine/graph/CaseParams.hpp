@@ -52,14 +52,18 @@ struct ParticleParams {
     double friction = 0.3;          // sliding friction coefficient C_fs
     double rollingFriction = 0.0;   // C_fr; 0 = no rolling-resistance node
     std::string rollingModel = "cdt";
+    double rollingDamping = 0.3;    // EPSD viscous damping ratio η_r
+    double characteristicVelocity = 1.0;  // linear_spring_dashpot: V_c that sets k_n [m/s]
     bool rotation = true;
     unsigned seed = 1;
+    double neighbourSkin = 0.25;    // Verlet skin as a fraction of the parcel diameter
 };
 
 struct CoarseGrainingParams {
     double scaleFactor = 1.0;               // l = d_parcel / d0
     std::string contactScaling = "l3";      // l3 | l2 | restitution | restitution_l3
     std::string timeStepBasis = "parcel";   // parcel (PBCG) | particle (CG)
+    double parcelVoidage = 0.4;             // ε_C inside a parcel, restitution scaling (Lu & Benyahia)
 };
 
 struct CouplingParams {
@@ -106,6 +110,7 @@ struct CaseParams {
     CouplingParams coupling;
     TimeParams time;
     OutputParams output;
+    Vector3 gravity{0.0, 0.0, -9.81};       // [m/s2]
 };
 
 } // namespace cgdem

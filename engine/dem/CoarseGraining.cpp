@@ -1,0 +1,113 @@
+#include "engine/dem/CoarseGraining.hpp"
+
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "mesh/InputError.hpp"
+
+namespace cgdem::dem {
+
+const char* contactScalingName(ContactScaling scaling) {
+    switch (scaling) {
+    case ContactScaling::L3: return "l3";
+    case ContactScaling::L2: return "l2";
+    case ContactScaling::Restitution: return "restitution";
+    case ContactScaling::RestitutionL3: return "restitution_l3";
+    }
+    return "?";
+}
+
+double restitutionLuBenyahia(double restitution, double scaleFactor, double parcelVoidage) {
+    const double argument =
+        1.0 + (restitution * restitution - 1.0) * scaleFactor * std::cbrt(1.0 - parcelVoidage);
+    if (!(argument > 0.0))
+        throw InputError(fmt::format(
+            "coarse_graining.contact_scaling: restitution scaling (Lu & Benyahia) gives e_CG² = 1 + (e² − 1) l "
+            "(1 − ε_C)^(1/3) = {:.4g} ≤ 0 for e = {}, l = {}, ε_C = {}; use a smaller scale factor or l2/l3 scaling",
+            argument, restitution, scaleFactor, parcelVoidage));
+    return std::sqrt(argument);
+}
+
+CoarseGrainingRules resolveCoarseGraining(const ParticleParams& particles, const CoarseGrainingParams& params) {
+    CoarseGrainingRules rules;
+    if (!(params.scaleFactor >= 1.0) || !std::isfinite(params.scaleFactor))
+        throw InputError(fmt::format("coarse_graining.scale_factor: expected a finite value ≥ 1, got {}",
+                                     params.scaleFactor));
+    rules.scaleFactor = params.scaleFactor;
+    if (!(particles.restitution > 0.0 && particles.restitution <= 1.0))
+        throw InputError(fmt::format("particles.restitution: expected 0 < e ≤ 1, got {}", particles.restitution));
+
+    const std::string& scaling = params.contactScaling;
+    if (scaling == "l3") rules.contactScaling = ContactScaling::L3;
+    else if (scaling == "l2") rules.contactScaling = ContactScaling::L2;
+    else if (scaling == "restitution") rules.contactScaling = ContactScaling::Restitution;
+    else if (scaling == "restitution_l3") rules.contactScaling = ContactScaling::RestitutionL3;
+    else
+        throw InputError("coarse_graining.contact_scaling: unknown contact scaling '" + scaling +
+                         "'; valid: l2, l3, restitution, restitution_l3");
+    const bool byRestitution =
+        rules.contactScaling == ContactScaling::Restitution || rules.contactScaling == ContactScaling::RestitutionL3;
+    rules.forceExponent =
+        (rules.contactScaling == ContactScaling::L3 || rules.contactScaling == ContactScaling::RestitutionL3) ? 3.0 : 2.0;
+    if (byRestitution) {
+        if (!(params.parcelVoidage >= 0.0 && params.parcelVoidage < 1.0))
+            throw InputError(fmt::format("coarse_graining.parcel_voidage: expected 0 ≤ ε_C < 1, got {}",
+                                         params.parcelVoidage));
+        rules.restitution = restitutionLuBenyahia(particles.restitution, rules.scaleFactor, params.parcelVoidage);
+    } else {
+        rules.restitution = particles.restitution;
+    }
+
+    const std::string& basis = params.timeStepBasis;
+    if (basis == "parcel") rules.timeStepBasis = TimeStepBasis::Parcel;
+    else if (basis == "particle") rules.timeStepBasis = TimeStepBasis::Particle;
+    else
+        throw InputError("coarse_graining.time_step_basis: unknown time-step basis '" + basis +
+                         "'; valid: parcel, particle");
+
+    // Combinations that make no sense.
+    if (particles.rollingFriction > 0.0 && !particles.rotation)
+        throw InputError("particles.rolling_friction: rolling resistance acts on the angular velocity, but "
+                         "particles.rotation = false; enable rotation or set rolling_friction = 0");
+    return rules;
+}
+
+double rayleighTime(double radius, double density, double youngsModulus, double poissonRatio) {
+    const double shearModulus = youngsModulus / (2.0 * (1.0 + poissonRatio));
+    return M_PI * radius * std::sqrt(density / shearModulus) / (0.1631 * poissonRatio + 0.8766);
+}
+
+double hertzContactTime(double effectiveMass, double effectiveRadius, double effectiveYoungs, double impactSpeed) {
+    return 2.87 * std::pow(effectiveMass * effectiveMass /
+                               (effectiveRadius * effectiveYoungs * effectiveYoungs * impactSpeed), 0.2);
+}
+
+DemTimeStep demTimeStep(const ParticleParams& particles, const CoarseGrainingRules& rules, const TimeParams& time) {
+    if (!(particles.diameter > 0.0))
+        throw InputError(fmt::format("particles.diameter: expected d > 0, got {}", particles.diameter));
+    DemTimeStep result;
+    result.basisDiameter =
+        rules.timeStepBasis == TimeStepBasis::Parcel ? particles.diameter * rules.scaleFactor : particles.diameter;
+    result.rayleigh = rayleighTime(0.5 * result.basisDiameter, particles.density, particles.youngsModulus,
+                                   particles.poissonRatio);
+    if (!time.demDt) {
+        result.automatic = true;
+        result.dt = 0.2 * result.rayleigh;
+        return result;
+    }
+    const double dt = *time.demDt;
+    if (!(dt > 0.0) || !std::isfinite(dt))
+        throw InputError(fmt::format("time.dem_dt: expected a positive step or \"auto\", got {}", dt));
+    const double limit = 0.3 * result.rayleigh;
+    if (dt > limit && !time.forceDt)
+        throw InputError(fmt::format(
+            "time.dem_dt: {:.4g} s exceeds the limit 0.3 Δt_R = {:.4g} s (Rayleigh time {:.4g} s of the {} "
+            "diameter {:.4g} m); use a smaller step, dem_dt = \"auto\" ({:.4g} s), or set time.force_dt = true",
+            dt, limit, result.rayleigh, rules.timeStepBasis == TimeStepBasis::Parcel ? "parcel" : "particle",
+            result.basisDiameter, 0.2 * result.rayleigh));
+    result.dt = dt;
+    return result;
+}
+
+} // namespace cgdem::dem

@@ -1,0 +1,52 @@
+#pragma once
+// Coarse-graining rules (PHYSICS.md §5, Jurtz et al. Sec. 2.1) and the DEM time-step criteria (§4).
+//
+// Contact scaling: a parcel pair force is the contact law of two primary particles (R0 = R/l, m0 = m/l³)
+// at overlap δ/l (and tangential spring δ_t/l) with the parcels' relative velocity, multiplied by l^k:
+//   l3 → k = 3 (Jurtz Eq. 3), l2 → k = 2 (for Hertz: the parcels as large particles, e kept),
+//   restitution → k = 2 with e_CG = sqrt(1 + (e0² − 1) l (1 − ε_C)^(1/3)) (Lu & Benyahia),
+//   restitution_l3 → k = 3 with e_CG.
+// Time-step basis: parcel (PBCG, the parcel diameter enters the Rayleigh/Hertz criteria) or particle
+// (CG, the primary diameter).
+#include <string>
+
+#include "engine/graph/CaseParams.hpp"
+
+namespace cgdem::dem {
+
+enum class ContactScaling { L3, L2, Restitution, RestitutionL3 };
+enum class TimeStepBasis { Parcel, Particle };
+
+struct CoarseGrainingRules {
+    double scaleFactor = 1.0;          // l
+    ContactScaling contactScaling = ContactScaling::L3;
+    TimeStepBasis timeStepBasis = TimeStepBasis::Parcel;
+    double forceExponent = 3.0;        // k of F_parcel = l^k F_primary
+    double restitution = 1.0;          // the e the contact law uses (e_CG under restitution scaling)
+};
+
+// Validates and resolves the [coarse_graining] section against [particles]; throws InputError starting
+// with the offending key for unknown names, out-of-range values and combinations that make no sense.
+CoarseGrainingRules resolveCoarseGraining(const ParticleParams& particles, const CoarseGrainingParams& params);
+
+// Lu & Benyahia restitution of a parcel; throws InputError when the square root's argument is ≤ 0.
+double restitutionLuBenyahia(double restitution, double scaleFactor, double parcelVoidage);
+
+// Rayleigh time Δt_R = π R sqrt(ρ/G) / (0.1631 ν + 0.8766), G = Y / (2(1 + ν)) [s].
+double rayleighTime(double radius, double density, double youngsModulus, double poissonRatio);
+// Hertz contact duration t_H = 2.87 (m*² / (R* Y*² v))^(1/5) [s].
+double hertzContactTime(double effectiveMass, double effectiveRadius, double effectiveYoungs, double impactSpeed);
+
+struct DemTimeStep {
+    double dt = 0.0;              // the DEM step to run [s]
+    double rayleigh = 0.0;        // Δt_R of the basis diameter [s]
+    double basisDiameter = 0.0;   // [m]
+    bool automatic = false;       // dem_dt = "auto": 0.2 Δt_R
+};
+// "auto" (time.dem_dt empty) gives 0.2 Δt_R; an explicit step above 0.3 Δt_R is refused with an
+// InputError naming time.dem_dt and the limit unless time.force_dt is set.
+DemTimeStep demTimeStep(const ParticleParams& particles, const CoarseGrainingRules& rules, const TimeParams& time);
+
+const char* contactScalingName(ContactScaling scaling);
+
+} // namespace cgdem::dem

@@ -1,0 +1,409 @@
+#include "engine/dem/DemSystem.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include <fmt/format.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
+#include <tbb/parallel_sort.h>
+
+#include "mesh/InputError.hpp"
+
+namespace cgdem::dem {
+
+namespace {
+using Range = tbb::blocked_range<std::size_t>;
+constexpr std::size_t grain = 512;   // fixed chunks: deterministic reductions, little scheduling overhead
+
+void requireRange(bool ok, const std::string& key, const std::string& expected, double value) {
+    if (!ok) throw InputError(fmt::format("{}: expected {}, got {}", key, expected, value));
+}
+} // namespace
+
+DemSettings DemSettings::fromParams(const CaseParams& params) {
+    if (!params.particles) throw std::logic_error("DemSettings::fromParams: no [particles] section");
+    const ParticleParams& p = *params.particles;
+    requireRange(p.density > 0.0, "particles.density", "ρ > 0", p.density);
+    requireRange(p.diameter > 0.0, "particles.diameter", "d > 0", p.diameter);
+    requireRange(p.youngsModulus > 0.0, "particles.youngs_modulus", "Y > 0", p.youngsModulus);
+    requireRange(p.poissonRatio > -1.0 && p.poissonRatio < 0.5, "particles.poisson_ratio", "-1 < ν < 0.5",
+                 p.poissonRatio);
+    requireRange(p.friction >= 0.0, "particles.friction", "μ ≥ 0", p.friction);
+    requireRange(p.rollingFriction >= 0.0, "particles.rolling_friction", "μ_r ≥ 0", p.rollingFriction);
+    requireRange(p.rollingDamping >= 0.0, "particles.rolling_damping", "η_r ≥ 0", p.rollingDamping);
+    requireRange(p.characteristicVelocity > 0.0, "particles.characteristic_velocity", "V_c > 0",
+                 p.characteristicVelocity);
+    requireRange(p.neighbourSkin > 0.0, "particles.neighbour_skin", "a skin > 0 (fraction of the diameter)",
+                 p.neighbourSkin);
+    DemSettings s;
+    s.gravity = Vec3(params.gravity[0], params.gravity[1], params.gravity[2]);
+    s.coarseGraining = resolveCoarseGraining(p, params.coarseGraining);
+    s.dt = demTimeStep(p, s.coarseGraining, params.time).dt;
+    s.skinFraction = p.neighbourSkin;
+    s.contactModel = p.contact;
+    s.rollingModel = p.rollingModel;
+    s.rotation = p.rotation;
+    s.density = p.density;
+    s.youngsModulus = p.youngsModulus;
+    s.poissonRatio = p.poissonRatio;
+    s.friction = p.friction;
+    s.rollingFriction = p.rollingFriction;
+    s.rollingDamping = p.rollingDamping;
+    s.characteristicVelocity = p.characteristicVelocity;
+    // Model names are checked here so that `cgdem check` reports them.
+    makeContactModel(s.contactModel);
+    if (s.rollingFriction > 0.0) makeRollingModel(s.rollingModel);
+    return s;
+}
+
+DemSystem::DemSystem(DemSettings settings)
+    : parcels(settings.rotation), settings_(std::move(settings)), model_(makeContactModel(settings_.contactModel)),
+      rolling_(settings_.rollingFriction > 0.0 ? makeRollingModel(settings_.rollingModel) : nullptr),
+      law_(*model_, settings_.coarseGraining.scaleFactor, settings_.coarseGraining.forceExponent) {
+    if (rolling_ && !settings_.rotation)
+        throw InputError("particles.rolling_friction: rolling resistance needs particles.rotation = true");
+    // Identical materials (one material for parcels and walls): 1/Y* = 2 (1 − ν²)/Y,
+    // 1/G* = 2 · 2 (2 − ν)(1 + ν)/Y (PHYSICS.md §4).
+    const double nu = settings_.poissonRatio, youngs = settings_.youngsModulus;
+    effectiveYoungs_ = youngs / (2.0 * (1.0 - nu * nu));
+    effectiveShear_ = youngs / (2.0 * 2.0 * (2.0 - nu) * (1.0 + nu));
+    wallYoungs_ = effectiveYoungs_;
+    wallShear_ = effectiveShear_;
+    beta_ = dampingBeta(settings_.coarseGraining.restitution);
+}
+
+std::size_t DemSystem::insert(const Vec3& position, const Vec3& velocity, double primaryDiameter) {
+    const double l = settings_.coarseGraining.scaleFactor;
+    const double radius = 0.5 * l * primaryDiameter;
+    const double mass = settings_.density * (4.0 / 3.0) * M_PI * radius * radius * radius;
+    const std::size_t i = parcels.add(position, velocity, radius, mass, primaryDiameter, l, 0, nextId_++);
+    if (!fluidForce.empty()) fluidForce.push_back(Vec3::Zero());
+    ++counters.inserted;
+    forcesCurrent_ = false;
+    neighbours.invalidate();
+    return i;
+}
+
+void DemSystem::remove(const std::vector<char>& removeMask, bool exited) {
+    std::vector<char> keep(removeMask.size());
+    long long removed = 0;
+    for (std::size_t i = 0; i < removeMask.size(); ++i) {
+        keep[i] = !removeMask[i];
+        removed += removeMask[i] ? 1 : 0;
+    }
+    if (removed == 0) return;
+    parcels.compact(keep);
+    if (!fluidForce.empty()) {
+        std::size_t out = 0;
+        for (std::size_t i = 0; i < keep.size(); ++i) if (keep[i]) fluidForce[out++] = fluidForce[i];
+        fluidForce.resize(out);
+    }
+    (exited ? counters.exited : counters.lost) += removed;
+    neighbours.invalidate();   // indices changed; the history is keyed by ids and survives the rebuild
+}
+
+double DemSystem::skinDistance() const {
+    return settings_.skinFraction * settings_.coarseGraining.scaleFactor *
+           (parcels.empty() ? 0.0 : parcels.primaryDiameter[0]);
+}
+
+std::uint64_t DemSystem::pairKey(std::size_t i, std::size_t j) const {
+    const auto a = static_cast<std::uint64_t>(parcels.id[i]), b = static_cast<std::uint64_t>(parcels.id[j]);
+    return a < b ? (a << 32) | b : (b << 32) | a;
+}
+
+PairProperties DemSystem::pairProperties(std::size_t i, std::size_t j) const {
+    PairProperties p;
+    const double ri = parcels.radius[i], rj = parcels.radius[j];
+    const double mi = parcels.mass[i], mj = parcels.mass[j];
+    p.radius = ri * rj / (ri + rj);
+    p.mass = mi * mj / (mi + mj);
+    p.youngs = effectiveYoungs_;
+    p.shear = effectiveShear_;
+    p.beta = beta_;
+    p.friction = settings_.friction;
+    p.characteristicVelocity = settings_.characteristicVelocity;
+    return p;
+}
+
+PairProperties DemSystem::wallProperties(std::size_t i) const {
+    PairProperties p;
+    p.radius = parcels.radius[i];
+    p.mass = parcels.mass[i];
+    p.youngs = wallYoungs_;
+    p.shear = wallShear_;
+    p.beta = beta_;
+    p.friction = settings_.friction;
+    p.characteristicVelocity = settings_.characteristicVelocity;
+    return p;
+}
+
+double DemSystem::rollingInertia(std::size_t i) const {
+    if (!parcels.rotation) return 0.0;
+    return parcels.inertia[i] + parcels.mass[i] * parcels.radius[i] * parcels.radius[i];
+}
+
+void DemSystem::resizePairs(std::size_t n) {
+    pairs.tangentialSpring.assign(n, Vec3::Zero());
+    pairs.force.assign(n, Vec3::Zero());
+    if (parcels.rotation) {
+        pairs.torqueFirst.assign(n, Vec3::Zero());
+        pairs.torqueSecond.assign(n, Vec3::Zero());
+    }
+    if (rolling_) {
+        pairs.normal.assign(n, Vec3::Zero());
+        pairs.normalForce.assign(n, 0.0);
+        pairs.normalStiffness.assign(n, 0.0);
+        pairs.rollingTorque.assign(n, Vec3::Zero());
+        if (rolling_->needsHistory()) pairs.rollingSpring.assign(n, Vec3::Zero());
+    }
+}
+
+void DemSystem::transferHistory(const std::vector<std::uint64_t>& oldKeys, const Pairs& old) {
+    // Only pairs with a non-zero spring carry history; sorted by key (unique keys: the sort is deterministic).
+    const bool withRolling = !old.rollingSpring.empty() && !pairs.rollingSpring.empty();
+    std::vector<std::size_t> carried;
+    for (std::size_t p = 0; p < oldKeys.size(); ++p)
+        if (old.tangentialSpring[p] != Vec3::Zero() || (withRolling && old.rollingSpring[p] != Vec3::Zero()))
+            carried.push_back(p);
+    if (carried.empty()) return;
+    tbb::parallel_sort(carried.begin(), carried.end(),
+                       [&](std::size_t a, std::size_t b) { return oldKeys[a] < oldKeys[b]; });
+    tbb::parallel_for(Range(0, neighbours.pairCount(), grain), [&](const Range& r) {
+        for (std::size_t p = r.begin(); p < r.end(); ++p) {
+            const std::uint64_t key = pairKey(neighbours.first[p], neighbours.second[p]);
+            auto it = std::lower_bound(carried.begin(), carried.end(), key,
+                                       [&](std::size_t q, std::uint64_t k) { return oldKeys[q] < k; });
+            if (it == carried.end() || oldKeys[*it] != key) continue;
+            pairs.tangentialSpring[p] = old.tangentialSpring[*it];
+            if (withRolling) pairs.rollingSpring[p] = old.rollingSpring[*it];
+        }
+    });
+}
+
+void DemSystem::updateNeighbours() {
+    if (!neighbours.needsRebuild(parcels)) return;
+    // Keep the history of the old list by pair key (ids), not by index: indices change on sorting/removal.
+    std::vector<std::uint64_t> oldKeys(neighbours.pairCount());
+    for (std::size_t p = 0; p < oldKeys.size(); ++p) {
+        const auto a = static_cast<std::uint64_t>(oldIds_[neighbours.first[p]]);
+        const auto b = static_cast<std::uint64_t>(oldIds_[neighbours.second[p]]);
+        oldKeys[p] = a < b ? (a << 32) | b : (b << 32) | a;
+    }
+    Pairs old = std::move(pairs);
+    const double skin = skinDistance();
+    if (settings_.sortInterval > 0 && rebuildsSinceSort_++ % settings_.sortInterval == 0 && parcels.size() > 1) {
+        const double maxRadius = *std::max_element(parcels.radius.begin(), parcels.radius.end());
+        const std::vector<std::size_t> order = NeighbourList::spatialOrder(parcels, 2.0 * maxRadius + skin);
+        parcels.permute(order);
+        if (!fluidForce.empty()) {
+            std::vector<Vec3> copy = fluidForce;
+            for (std::size_t k = 0; k < order.size(); ++k) fluidForce[k] = copy[order[k]];
+        }
+        if (!wallForce.empty()) wallForce.assign(parcels.size(), Vec3::Zero());
+        if (!wallTorque.empty()) wallTorque.assign(parcels.size(), Vec3::Zero());
+        if (onPermute) onPermute(order);
+    }
+    neighbours.build(parcels, skin);
+    oldIds_ = parcels.id;
+    resizePairs(neighbours.pairCount());
+    transferHistory(oldKeys, old);
+}
+
+void DemSystem::noteOverlap(double relative) { maxOverlapRelative_ = std::max(maxOverlapRelative_, relative); }
+
+void DemSystem::computePairContacts(double dt) {
+    const bool rotation = parcels.rotation;
+    const bool keepNormals = rolling_ != nullptr;
+    const auto& P = parcels;
+    maxOverlapRelative_ = tbb::parallel_reduce(
+        Range(0, neighbours.pairCount(), grain), 0.0,
+        [&](const Range& r, double maxOverlap) {
+            for (std::size_t p = r.begin(); p < r.end(); ++p) {
+                const std::uint32_t i = neighbours.first[p], j = neighbours.second[p];
+                const Vec3 d = P.position[j] - P.position[i];
+                const double reach = P.radius[i] + P.radius[j];
+                const double dist2 = d.squaredNorm();
+                if (dist2 >= reach * reach) {
+                    pairs.force[p].setZero();
+                    pairs.tangentialSpring[p].setZero();
+                    if (rotation) {
+                        pairs.torqueFirst[p].setZero();
+                        pairs.torqueSecond[p].setZero();
+                    }
+                    if (keepNormals) pairs.normalForce[p] = 0.0;
+                    continue;
+                }
+                const double dist = std::sqrt(dist2);
+                ContactKinematics c;
+                c.normal = d / dist;
+                c.overlap = reach - dist;
+                c.relativeVelocity = P.velocity[i] - P.velocity[j];
+                if (rotation)
+                    c.relativeVelocity += (P.radius[i] * P.angularVelocity[i] + P.radius[j] * P.angularVelocity[j])
+                                              .cross(c.normal);
+                const ContactOutcome out = law_.evaluate(pairProperties(i, j), c, pairs.tangentialSpring[p], dt);
+                pairs.force[p] = out.force;
+                if (rotation) {
+                    const Vec3 arm = c.normal.cross(out.tangentialForce);
+                    pairs.torqueFirst[p] = P.radius[i] * arm;
+                    pairs.torqueSecond[p] = P.radius[j] * arm;
+                }
+                if (keepNormals) {
+                    pairs.normal[p] = c.normal;
+                    pairs.normalForce[p] = out.normalForce;
+                    pairs.normalStiffness[p] = out.normalStiffness;
+                }
+                maxOverlap = std::max(maxOverlap, c.overlap / (2.0 * std::min(P.radius[i], P.radius[j])));
+            }
+            return maxOverlap;
+        },
+        [](double a, double b) { return std::max(a, b); });
+}
+
+void DemSystem::computeRolling(double dt) {
+    if (!rolling_) return;
+    const bool history = rolling_->needsHistory();
+    tbb::parallel_for(Range(0, neighbours.pairCount(), grain), [&](const Range& r) {
+        Vec3 none = Vec3::Zero();
+        for (std::size_t p = r.begin(); p < r.end(); ++p) {
+            Vec3& spring = history ? pairs.rollingSpring[p] : none;
+            if (pairs.normalForce[p] == 0.0) {
+                pairs.rollingTorque[p].setZero();
+                spring.setZero();
+                continue;
+            }
+            const std::uint32_t i = neighbours.first[p], j = neighbours.second[p];
+            RollingInput in;
+            in.normal = pairs.normal[p];
+            in.relativeAngularVelocity = parcels.angularVelocity[i] - parcels.angularVelocity[j];
+            in.normalForce = pairs.normalForce[p];
+            in.radius = parcels.radius[i] * parcels.radius[j] / (parcels.radius[i] + parcels.radius[j]);
+            in.normalStiffness = pairs.normalStiffness[p];
+            in.rollingInertia = 1.0 / (1.0 / rollingInertia(i) + 1.0 / rollingInertia(j));
+            in.rollingFriction = settings_.rollingFriction;
+            in.rollingDamping = settings_.rollingDamping;
+            in.dt = dt;
+            pairs.rollingTorque[p] = rolling_->torque(in, spring);
+        }
+    });
+}
+
+void DemSystem::gather() {
+    const bool rotation = parcels.rotation;
+    const bool rolling = rolling_ != nullptr;
+    const bool walls = !wallForce.empty();
+    const bool fluid = !fluidForce.empty();
+    const Vec3 g = settings_.gravity;
+    tbb::parallel_for(Range(0, parcels.size(), grain), [&](const Range& r) {
+        for (std::size_t i = r.begin(); i < r.end(); ++i) {
+            // Fixed order: own pairs, reverse pairs (both in pair order), walls, body and fluid forces.
+            Vec3 force = Vec3::Zero(), torque = Vec3::Zero();
+            for (std::uint32_t p = neighbours.firstOffsets[i]; p < neighbours.firstOffsets[i + 1]; ++p) {
+                force += pairs.force[p];
+                if (rotation) torque += pairs.torqueFirst[p];
+                if (rolling) torque += pairs.rollingTorque[p];
+            }
+            for (std::uint32_t q = neighbours.secondOffsets[i]; q < neighbours.secondOffsets[i + 1]; ++q) {
+                const std::uint32_t p = neighbours.secondPairs[q];
+                force -= pairs.force[p];
+                if (rotation) torque += pairs.torqueSecond[p];
+                if (rolling) torque -= pairs.rollingTorque[p];
+            }
+            if (walls) {
+                force += wallForce[i];
+                if (rotation) torque += wallTorque[i];
+            }
+            force += parcels.mass[i] * g;
+            if (fluid) force += fluidForce[i];
+            parcels.force[i] = force;
+            if (rotation) parcels.torque[i] = torque;
+        }
+    });
+    forcesCurrent_ = true;
+}
+
+void DemSystem::computeForces() {
+    updateNeighbours();
+    computePairContacts(0.0);
+    if (wallContacts) wallContacts(0.0);
+    computeRolling(0.0);
+    gather();
+}
+
+void DemSystem::drift(double dt) {
+    if (!forcesCurrent_) computeForces();
+    const bool rotation = parcels.rotation;
+    tbb::parallel_for(Range(0, parcels.size(), grain), [&](const Range& r) {
+        for (std::size_t i = r.begin(); i < r.end(); ++i) {
+            parcels.velocity[i] += (0.5 * dt / parcels.mass[i]) * parcels.force[i];
+            parcels.position[i] += dt * parcels.velocity[i];
+            if (rotation) parcels.angularVelocity[i] += (0.5 * dt / parcels.inertia[i]) * parcels.torque[i];
+        }
+    });
+}
+
+void DemSystem::finish(double dt, long step) {
+    const bool rotation = parcels.rotation;
+    // First parcel (lowest index) with a non-finite state, or size() if none: deterministic.
+    const std::size_t n = parcels.size();
+    const std::size_t bad = tbb::parallel_reduce(
+        Range(0, n, grain), n,
+        [&](const Range& r, std::size_t found) {
+            for (std::size_t i = r.begin(); i < r.end(); ++i) {
+                parcels.velocity[i] += (0.5 * dt / parcels.mass[i]) * parcels.force[i];
+                if (rotation) parcels.angularVelocity[i] += (0.5 * dt / parcels.inertia[i]) * parcels.torque[i];
+                const bool finite = parcels.position[i].allFinite() && parcels.velocity[i].allFinite() &&
+                                    (!rotation || parcels.angularVelocity[i].allFinite());
+                if (!finite && i < found) found = i;
+            }
+            return found;
+        },
+        [](std::size_t a, std::size_t b) { return std::min(a, b); });
+    ++steps_;
+    if (bad < n)
+        throw InstabilityError(fmt::format(
+            "DEM step {} (sub-step {} of this run): parcel id {} has a non-finite position or velocity "
+            "(check: nan); max overlap {:.3g} of the diameter — reduce time.dem_dt",
+            step, steps_, parcels.id[bad], maxOverlapRelative_));
+}
+
+void DemSystem::step(double dt, long stepIndex) {
+    drift(dt);
+    updateNeighbours();
+    computePairContacts(dt);
+    if (wallContacts) wallContacts(dt);
+    computeRolling(dt);
+    gather();
+    finish(dt, stepIndex);
+}
+
+double DemSystem::kineticEnergy() const {
+    return tbb::parallel_deterministic_reduce(
+        Range(0, parcels.size(), grain), 0.0,
+        [&](const Range& r, double sum) {
+            for (std::size_t i = r.begin(); i < r.end(); ++i) {
+                sum += 0.5 * parcels.mass[i] * parcels.velocity[i].squaredNorm();
+                if (parcels.rotation) sum += 0.5 * parcels.inertia[i] * parcels.angularVelocity[i].squaredNorm();
+            }
+            return sum;
+        },
+        std::plus<double>());
+}
+
+std::size_t DemSystem::memoryBytes() const {
+    auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
+    return parcels.memoryBytes() + neighbours.memoryBytes() + bytes(pairs.tangentialSpring) +
+           bytes(pairs.rollingSpring) + bytes(pairs.force) + bytes(pairs.torqueFirst) + bytes(pairs.torqueSecond) +
+           bytes(pairs.normal) + bytes(pairs.normalForce) + bytes(pairs.normalStiffness) +
+           bytes(pairs.rollingTorque) + bytes(fluidForce) + bytes(wallForce) + bytes(wallTorque) + bytes(oldIds_);
+}
+
+std::size_t DemSystem::bytesPerParcel() const {
+    return parcels.empty() ? parcels.bytesPerParcel() : memoryBytes() / parcels.size();
+}
+
+} // namespace cgdem::dem

@@ -1,0 +1,133 @@
+#pragma once
+// The DEM subsystem of one run: parcels, the Verlet list, per-pair contact arrays with their history,
+// and the phases of one sub-step in graph order (DESIGN.md "Data flow"):
+//   drift (v += ½Δt F/m, x += Δt v) → neighbours → pair contacts → [walls] → [rolling] → gather → finish
+//   (v += ½Δt F/m) — velocity Verlet for translation and rotation (LIGGGHTS' initial/final integrate).
+// Pair forces are written per pair and gathered per parcel in a fixed order (own pairs, then reverse
+// pairs, then walls, then body and fluid forces), so trajectories are bitwise identical for any thread
+// count. Contact history is keyed by the pair (min id, max id) and survives rebuilds and spatial sorting.
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/dem/CoarseGraining.hpp"
+#include "engine/dem/ContactLaw.hpp"
+#include "engine/dem/ContactModel.hpp"
+#include "engine/dem/NeighbourList.hpp"
+#include "engine/dem/ParcelArrays.hpp"
+#include "engine/dem/RollingModel.hpp"
+#include "engine/graph/CaseParams.hpp"
+
+namespace cgdem::dem {
+
+struct DemSettings {
+    Vec3 gravity{0.0, 0.0, -9.81};
+    double dt = 0.0;                   // DEM step [s] (0 = not resolved)
+    double skinFraction = 0.25;        // Verlet skin / parcel diameter
+    CoarseGrainingRules coarseGraining;
+    std::string contactModel = "hertz_mindlin";
+    std::string rollingModel = "cdt";
+    bool rotation = true;
+    double density = 2500.0;
+    double youngsModulus = 1e7;
+    double poissonRatio = 0.3;
+    double friction = 0.3;
+    double rollingFriction = 0.0;      // 0 = no rolling node
+    double rollingDamping = 0.3;
+    double characteristicVelocity = 1.0;
+    int sortInterval = 10;             // neighbour rebuilds between spatial sorts of the parcels (0 = never)
+
+    // Validated settings of a case (InputError naming the key on bad values).
+    static DemSettings fromParams(const CaseParams& params);
+};
+
+struct DemCounters {
+    long long inserted = 0, exited = 0, lost = 0;
+};
+
+class DemSystem {
+public:
+    explicit DemSystem(DemSettings settings);
+    DemSystem(const DemSystem&) = delete;
+    DemSystem& operator=(const DemSystem&) = delete;
+
+    const DemSettings& settings() const { return settings_; }
+    ParcelArrays parcels;
+    // Held external force per parcel (coupling.fluid_force, a previous-step value); empty = no gas.
+    std::vector<Vec3> fluidForce;
+
+    // Adds one parcel of this system's material with diameter l d0 at rest; counts it as inserted.
+    std::size_t insert(const Vec3& position, const Vec3& velocity, double primaryDiameter);
+    // Removes the parcels with remove[i] set, counted as exited (through an outlet) or lost (elsewhere).
+    void remove(const std::vector<char>& removeMask, bool exited);
+
+    // --- phases of one sub-step, in graph order
+    void drift(double dt);
+    void updateNeighbours();
+    void computePairContacts(double dt);
+    void computeRolling(double dt);
+    void gather();
+    void finish(double dt, long step);
+    // Extra contact forces per parcel (walls): called between rolling and gather, adds into wallForce /
+    // wallTorque. Set by the wall subsystem; empty when there are no walls.
+    std::function<void(double dt)> wallContacts;
+    std::vector<Vec3> wallForce, wallTorque;
+    // Called with the new order when the parcels are spatially sorted (new index k = old order[k]), so that
+    // per-parcel state kept elsewhere (wall contact history) can follow.
+    std::function<void(const std::vector<std::size_t>&)> onPermute;
+
+    // All phases in order: a pure-DEM sub-step without the task graph.
+    void step(double dt, long stepIndex = 0);
+    // Forces of the current state without advancing (before the first drift, after insertions).
+    void computeForces();
+
+    // --- contact properties
+    PairProperties pairProperties(std::size_t i, std::size_t j) const;
+    PairProperties wallProperties(std::size_t i) const;
+    const ContactLaw& contactLaw() const { return law_; }
+    const RollingModel* rollingModel() const { return rolling_.get(); }
+    double rollingInertia(std::size_t i) const;   // I_i + m_i r_i² (0 without rotation)
+    double skinDistance() const;
+
+    // --- per-pair arrays (indexed like neighbours.first/second)
+    NeighbourList neighbours;
+    struct Pairs {
+        std::vector<Vec3> tangentialSpring;
+        std::vector<Vec3> rollingSpring;      // only for a rolling model with history
+        std::vector<Vec3> force;              // on the first parcel
+        std::vector<Vec3> torqueFirst, torqueSecond;   // rotation only
+        std::vector<Vec3> normal;             // rolling only: unit normal first → second
+        std::vector<double> normalForce, normalStiffness;   // rolling only
+        std::vector<Vec3> rollingTorque;      // rolling only: on the first parcel, minus on the second
+    } pairs;
+
+    // --- health and accounting
+    DemCounters counters;
+    double maxOverlapRelative() const { return maxOverlapRelative_; }   // max δ / min(d_i, d_j) of the last pass
+    void noteOverlap(double relative);                                  // walls report theirs
+    double kineticEnergy() const;      // translational + rotational [J]
+    long stepsDone() const { return steps_; }
+    std::size_t memoryBytes() const;
+    std::size_t bytesPerParcel() const;   // parcel columns + neighbour/pair arrays per parcel, at current size
+
+private:
+    void transferHistory(const std::vector<std::uint64_t>& oldKeys, const Pairs& old);
+    void resizePairs(std::size_t n);
+    std::uint64_t pairKey(std::size_t i, std::size_t j) const;
+
+    DemSettings settings_;
+    std::unique_ptr<NormalContactModel> model_;
+    std::unique_ptr<RollingModel> rolling_;
+    ContactLaw law_;
+    double effectiveYoungs_ = 0.0, effectiveShear_ = 0.0, wallYoungs_ = 0.0, wallShear_ = 0.0, beta_ = 0.0;
+    bool forcesCurrent_ = false;
+    double maxOverlapRelative_ = 0.0;
+    long steps_ = 0;
+    long rebuildsSinceSort_ = 0;
+    ParcelId nextId_ = 0;
+    std::vector<ParcelId> oldIds_;   // ids at the last build: keys of the current pair list
+};
+
+} // namespace cgdem::dem

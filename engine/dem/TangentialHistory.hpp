@@ -1,0 +1,22 @@
+#pragma once
+// Tangential spring with history and the Coulomb limit (LIGGGHTS tangential_model_history, PHYSICS.md §4):
+//   δ_t ← δ_t projected on the current tangent plane (magnitude kept), δ_t += v_t Δt;
+//   F_t = −k_t δ_t − γ_t v_t;
+//   if |k_t δ_t| > μ|F_n|: F_t = −μ|F_n| δ_t/|δ_t| (elastic direction, no damping), δ_t = −F_t / k_t.
+// The spring δ_t is the per-pair history, kept across neighbour-list rebuilds by the caller.
+#include <Eigen/Core>
+
+namespace cgdem::dem {
+
+struct TangentialResult {
+    Eigen::Vector3d force = Eigen::Vector3d::Zero();   // on parcel i [N]
+    bool sliding = false;
+};
+
+// `spring` is updated in place. `normal` is the unit contact normal, `tangentialVelocity` the relative
+// velocity of i against j at the contact point with its normal part removed. frictionLimit = μ|F_n| [N].
+TangentialResult tangentialForce(Eigen::Vector3d& spring, const Eigen::Vector3d& normal,
+                                 const Eigen::Vector3d& tangentialVelocity, double dt, double stiffness,
+                                 double damping, double frictionLimit);
+
+} // namespace cgdem::dem
