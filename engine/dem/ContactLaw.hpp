@@ -5,6 +5,7 @@
 // In parcel terms: F_n = l^k F_n0, k_t = l^(k−1) k_t0, γ_t = l^k γ_t0, and the same Coulomb limit.
 // Used for parcel pairs and parcel–wall contacts alike (a wall has v = ω = 0, R* = R_i, m* = m_i).
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include "engine/dem/ContactModel.hpp"
 

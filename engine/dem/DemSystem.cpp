@@ -102,6 +102,13 @@ void DemSystem::remove(const std::vector<char>& removeMask, bool exited) {
         fluidForce.resize(out);
     }
     (exited ? counters.exited : counters.lost) += removed;
+    if (!wallForce.empty()) wallForce.assign(parcels.size(), Vec3::Zero());
+    if (!wallTorque.empty()) wallTorque.assign(parcels.size(), Vec3::Zero());
+    if (onReorder) {
+        std::vector<std::size_t> order;
+        for (std::size_t i = 0; i < keep.size(); ++i) if (keep[i]) order.push_back(i);
+        onReorder(order);
+    }
     neighbours.invalidate();   // indices changed; the history is keyed by ids and survives the rebuild
 }
 
@@ -205,7 +212,7 @@ void DemSystem::updateNeighbours() {
         }
         if (!wallForce.empty()) wallForce.assign(parcels.size(), Vec3::Zero());
         if (!wallTorque.empty()) wallTorque.assign(parcels.size(), Vec3::Zero());
-        if (onPermute) onPermute(order);
+        if (onReorder) onReorder(order);
     }
     neighbours.build(parcels, skin);
     oldIds_ = parcels.id;
@@ -242,15 +249,17 @@ void DemSystem::computePairContacts(double dt) {
                 c.normal = d / dist;
                 c.overlap = reach - dist;
                 c.relativeVelocity = P.velocity[i] - P.velocity[j];
+                // Lever arms to the middle of the overlap (as LIGGGHTS' cri, crj): the arms then add up to the
+                // centre distance and the pair conserves angular momentum exactly.
+                const double armI = P.radius[i] - 0.5 * c.overlap, armJ = P.radius[j] - 0.5 * c.overlap;
                 if (rotation)
-                    c.relativeVelocity += (P.radius[i] * P.angularVelocity[i] + P.radius[j] * P.angularVelocity[j])
-                                              .cross(c.normal);
+                    c.relativeVelocity += (armI * P.angularVelocity[i] + armJ * P.angularVelocity[j]).cross(c.normal);
                 const ContactOutcome out = law_.evaluate(pairProperties(i, j), c, pairs.tangentialSpring[p], dt);
                 pairs.force[p] = out.force;
                 if (rotation) {
                     const Vec3 arm = c.normal.cross(out.tangentialForce);
-                    pairs.torqueFirst[p] = P.radius[i] * arm;
-                    pairs.torqueSecond[p] = P.radius[j] * arm;
+                    pairs.torqueFirst[p] = armI * arm;
+                    pairs.torqueSecond[p] = armJ * arm;
                 }
                 if (keepNormals) {
                     pairs.normal[p] = c.normal;

@@ -74,9 +74,9 @@ public:
     // wallTorque. Set by the wall subsystem; empty when there are no walls.
     std::function<void(double dt)> wallContacts;
     std::vector<Vec3> wallForce, wallTorque;
-    // Called with the new order when the parcels are spatially sorted (new index k = old order[k]), so that
+    // Called with the new order when parcels are sorted or removed (new index k = old order[k]), so that
     // per-parcel state kept elsewhere (wall contact history) can follow.
-    std::function<void(const std::vector<std::size_t>&)> onPermute;
+    std::function<void(const std::vector<std::size_t>&)> onReorder;
 
     // All phases in order: a pure-DEM sub-step without the task graph.
     void step(double dt, long stepIndex = 0);

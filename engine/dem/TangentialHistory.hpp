@@ -5,6 +5,7 @@
 //   if |k_t δ_t| > μ|F_n|: F_t = −μ|F_n| δ_t/|δ_t| (elastic direction, no damping), δ_t = −F_t / k_t.
 // The spring δ_t is the per-pair history, kept across neighbour-list rebuilds by the caller.
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 namespace cgdem::dem {
 
