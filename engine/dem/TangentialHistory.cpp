@@ -17,15 +17,19 @@ TangentialResult tangentialForce(Eigen::Vector3d& spring, const Eigen::Vector3d&
     }
     spring += tangentialVelocity * dt;
     TangentialResult r;
-    const Eigen::Vector3d elastic = -stiffness * spring;
-    const double elasticNorm = elastic.norm();
-    if (elasticNorm > frictionLimit) {
+    // The Coulomb limit bounds the whole tangential force (elastic + damping, as LAMMPS gran/*/history):
+    // bounding only the elastic part (LIGGGHTS) lets the dashpot exceed μ|F_n| at the first step of a
+    // sliding contact, a spurious impulse that visibly shifts the sliding-to-rolling transition.
+    const Eigen::Vector3d damped = -stiffness * spring - damping * tangentialVelocity;
+    const double total = damped.norm();
+    if (total > frictionLimit) {
         r.sliding = true;
-        r.force = elasticNorm > 0.0 ? Eigen::Vector3d(elastic * (frictionLimit / elasticNorm))
-                                    : Eigen::Vector3d::Zero();
-        spring = stiffness > 0.0 ? Eigen::Vector3d(-r.force / stiffness) : Eigen::Vector3d::Zero();
+        r.force = damped * (frictionLimit / total);
+        // The spring that, with the same damping, gives the limited force.
+        spring = stiffness > 0.0 ? Eigen::Vector3d(-(r.force + damping * tangentialVelocity) / stiffness)
+                                 : Eigen::Vector3d::Zero();
     } else {
-        r.force = elastic - damping * tangentialVelocity;
+        r.force = damped;
     }
     return r;
 }

@@ -1,0 +1,138 @@
+// A parcel against the walls of a box mesh (VALIDATION.md §1): free fall, single bounce restitution for
+// both models, repeated bounce heights, sliding to rolling, rolling-resistance stopping distance, and a
+// convex/concave feature check.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "DemTestSupport.hpp"
+
+using namespace cgdem;
+using namespace cgdem::dem;
+
+namespace {
+constexpr double d0 = 2e-3, r = 1e-3, g = 9.81;
+
+struct OneParcel {
+    demtest::BoxWalls box = demtest::makeBoxWalls(Vec3(-0.02, -0.02, 0.0), Vec3(0.02, 0.02, 0.2), {2, 2, 4});
+    std::unique_ptr<DemSystem> dem;
+    std::unique_ptr<WallContacts> walls;
+    explicit OneParcel(const DemSettings& s, const Vec3& x, const Vec3& v) {
+        dem = std::make_unique<DemSystem>(s);
+        walls = std::make_unique<WallContacts>(*dem, box.surface);
+        dem->insert(x, v, d0);
+    }
+};
+} // namespace
+
+TEST(DemWalls, FreeFallIsExact) {
+    DemSettings s = demtest::baseSettings("hertz_mindlin", 0.9);
+    s.gravity = Vec3(0.0, 0.0, -g);
+    DemSystem dem(s);   // no walls: nothing but gravity
+    const Vec3 x0(0.0, 0.0, 1.0), v0(0.3, -0.1, 2.0);
+    dem.insert(x0, v0, d0);
+    const double dt = 1e-4;
+    const int steps = 3000;
+    for (int k = 0; k < steps; ++k) dem.step(dt, k);
+    const double t = steps * dt;
+    const Vec3 x = x0 + v0 * t + 0.5 * s.gravity * t * t, v = v0 + s.gravity * t;
+    EXPECT_LT((dem.parcels.position[0] - x).norm(), 1e-12 * x.norm());
+    EXPECT_LT((dem.parcels.velocity[0] - v).norm(), 1e-12 * v.norm());
+}
+
+TEST(DemWalls, SingleBounceRestitutionBothModels) {
+    for (const char* model : {"hertz_mindlin", "linear_spring_dashpot"})
+        for (double e : {0.1, 0.5, 0.9, 0.97}) {
+            OneParcel p(demtest::baseSettings(model, e), Vec3(0.003, 0.004, r + 1e-6), Vec3(0, 0, -1.0));
+            for (int k = 0; k < 20000 && !(p.dem->parcels.position[0].z() > r * 1.01); ++k) p.dem->step(1e-7, k);
+            EXPECT_NEAR(p.dem->parcels.velocity[0].z() / 1.0, e, 0.005 * e) << model << " e = " << e;
+            EXPECT_LT(std::abs(p.dem->parcels.velocity[0].x()), 1e-12);
+        }
+}
+
+TEST(DemWalls, RepeatedBounceHeights) {
+    // h_k = (h0 − r) e^(2k) + r for the apex after the k-th bounce (centre height).
+    const double e = 0.9, h0 = 0.02;
+    DemSettings s = demtest::baseSettings("hertz_mindlin", e);
+    s.gravity = Vec3(0, 0, -g);
+    OneParcel p(s, Vec3(0.001, 0.002, h0), Vec3::Zero());
+    const double dt = 2e-6;
+    double previousVz = 0.0;
+    int bounce = 0;
+    for (long k = 0; k < 2000000 && bounce < 5; ++k) {
+        p.dem->step(dt, k);
+        const double vz = p.dem->parcels.velocity[0].z();
+        if (previousVz > 0.0 && vz <= 0.0) {   // apex: interpolate the height to vz = 0
+            ++bounce;
+            const double apex = p.dem->parcels.position[0].z() + 0.5 * vz * vz / g;
+            const double expected = (h0 - r) * std::pow(e, 2 * bounce) + r;
+            EXPECT_NEAR(apex, expected, 0.01 * (expected - r)) << "bounce " << bounce;
+        }
+        previousVz = vz;
+    }
+    EXPECT_EQ(bounce, 5);
+}
+
+TEST(DemWalls, SlidingToRolling) {
+    const double mu = 0.3, u0 = 0.5;
+    DemSettings s = demtest::baseSettings("hertz_mindlin", 0.5, mu);
+    s.gravity = Vec3(0, 0, -g);
+    // Start at the static overlap so there is no bounce: δ from m g = 4/3 Y* sqrt(R) δ^(3/2).
+    const double mass = s.density * 4.0 / 3.0 * M_PI * r * r * r;
+    const double ystar = s.youngsModulus / (2.0 * (1.0 - s.poissonRatio * s.poissonRatio));
+    const double overlap = std::pow(mass * g / (4.0 / 3.0 * ystar * std::sqrt(r)), 2.0 / 3.0);
+    OneParcel p(s, Vec3(-0.015, 0.001, r - overlap), Vec3(u0, 0, 0));
+    const double dt = 2e-6;
+    const double tSlip = 2.0 * u0 / (7.0 * mu * g);
+    double slipEnd = -1.0, previousSlip = u0;
+    long k = 0;
+    for (; k * dt < 1.6 * tSlip; ++k) {
+        p.dem->step(dt, k);
+        // Slip speed of the contact point: u − ω_y r (ω_y > 0 rolls in +x).
+        const double slip = p.dem->parcels.velocity[0].x() - p.dem->parcels.angularVelocity[0].y() * r;
+        if (slipEnd < 0.0 && slip <= 0.0) slipEnd = (k + previousSlip / (previousSlip - slip)) * dt;
+        previousSlip = slip;
+    }
+    EXPECT_NEAR(slipEnd, tSlip, 0.005 * tSlip);
+    EXPECT_NEAR(p.dem->parcels.velocity[0].x(), 5.0 * u0 / 7.0, 0.005 * 5.0 * u0 / 7.0);
+    EXPECT_NEAR(p.dem->parcels.angularVelocity[0].y(), 5.0 * u0 / (7.0 * r), 0.005 * 5.0 * u0 / (7.0 * r));
+}
+
+TEST(DemWalls, RollingResistanceStoppingDistance) {
+    // Rolling without slip under a constant torque μ_r r |F_n|: deceleration 5/7 μ_r g, distance 7 u0² / (10 μ_r g).
+    for (const char* rolling : {"cdt", "epsd"}) {
+        const double muR = 0.05, u0 = 0.1;
+        DemSettings s = demtest::baseSettings("hertz_mindlin", 0.5, 0.5);
+        s.gravity = Vec3(0, 0, -g);
+        s.rollingFriction = muR;
+        s.rollingModel = rolling;
+        const double mass = s.density * 4.0 / 3.0 * M_PI * r * r * r;
+        const double ystar = s.youngsModulus / (2.0 * (1.0 - s.poissonRatio * s.poissonRatio));
+        const double overlap = std::pow(mass * g / (4.0 / 3.0 * ystar * std::sqrt(r)), 2.0 / 3.0);
+        const double x0 = -0.015;
+        OneParcel p(s, Vec3(x0, 0.001, r - overlap), Vec3(u0, 0, 0));
+        p.dem->parcels.angularVelocity[0] = Vec3(0, u0 / (r - overlap), 0);
+        const double dt = 2e-6;
+        double stop = NAN;
+        for (long k = 0; k < 2000000; ++k) {
+            p.dem->step(dt, k);
+            if (p.dem->parcels.velocity[0].x() <= 0.0) {
+                stop = p.dem->parcels.position[0].x() - x0;
+                break;
+            }
+        }
+        const double expected = 7.0 * u0 * u0 / (10.0 * muR * g);
+        EXPECT_NEAR(stop, expected, 0.02 * expected) << rolling;
+    }
+}
+
+TEST(DemWalls, ConcaveCornerOneContactPerFaceConvexEdgeOnce) {
+    DemSettings s = demtest::baseSettings("hertz_mindlin", 0.5);
+    OneParcel p(s, Vec3(-0.02 + 0.99 * r, -0.02 + 0.99 * r, 0.99 * r), Vec3::Zero());
+    p.dem->computeForces();
+    EXPECT_EQ(p.walls->contactsOf(0), 3) << "a box corner: three face contacts, no edge or vertex contact";
+    const Vec3 f = p.dem->wallForce[0];
+    EXPECT_NEAR(f.x(), f.y(), 1e-12 * f.norm());
+    EXPECT_NEAR(f.x(), f.z(), 1e-12 * f.norm());
+    EXPECT_GT(f.x(), 0.0);
+}
