@@ -112,3 +112,30 @@ TEST(DemBed, NanStopsWithParcelIdAndStep) {
         EXPECT_NE(std::string(e.what()).find("parcel id " + std::to_string(id)), std::string::npos) << e.what();
     }
 }
+
+#include "engine/graph/Scene.hpp"
+
+TEST(DemBed, EffectBuildsTheSubstepGraphFromTheScene) {
+    CaseParams params;
+    params.particles.emplace();
+    params.particles->diameter = d0;
+    params.particles->rollingFriction = 0.0;
+    graph::SimulationState state;
+    const graph::Scene scene = graph::Scene::fromParams(params);
+    ASSERT_TRUE(scene.has("dem"));
+    graph::StepGraph g = graph::StepGraph::build(scene, params, state);
+    ASSERT_NE(g.dem(), nullptr);
+    std::vector<std::string> names;
+    for (const auto& t : g.dem()->tasks()) names.push_back(t.name);
+    EXPECT_EQ(names, (std::vector<std::string>{"dem.drift", "dem.neighbours", "dem.pair_contacts", "dem.gather",
+                                               "dem.integrate"}))
+        << "no rolling node at rolling_friction = 0, no wall node without a mesh";
+    ASSERT_EQ(state.memory.size(), 1u);
+    CaseParams rolling = params;
+    rolling.particles->rollingFriction = 0.01;
+    graph::SimulationState state2;
+    graph::StepGraph g2 = graph::StepGraph::build(graph::Scene::fromParams(rolling), rolling, state2);
+    bool hasRolling = false;
+    for (const auto& t : g2.dem()->tasks()) hasRolling |= t.name == "dem.rolling";
+    EXPECT_TRUE(hasRolling);
+}

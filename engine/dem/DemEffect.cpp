@@ -1,0 +1,69 @@
+// The DEM sub-step effect: creates the DEM subsystem in the state (only when [particles] is set) and
+// contributes one task per phase, each declaring the fields it reads and writes (DESIGN.md "Data flow"):
+//   dem.drift (½ kick + drift) → dem.neighbours → dem.pair_contacts → [dem.walls] → [dem.rolling] →
+//   dem.gather (with the held fluid force of the previous coupling step) → dem.integrate (½ kick, NaN check).
+// dem.walls exists only when the mesh has wall patches, dem.rolling only when rolling_friction > 0.
+#include <memory>
+
+#include "engine/dem/DemSystem.hpp"
+#include "engine/dem/WallContacts.hpp"
+#include "engine/graph/Effect.hpp"
+#include "engine/graph/SimulationState.hpp"
+
+namespace cgdem::dem {
+
+namespace {
+
+std::vector<graph::Task> makeDemTasks(const CaseParams& params, graph::SimulationState& state) {
+    DemSystem& dem = state.emplace<DemSystem>(DemSettings::fromParams(params));
+    state.memory.push_back({"parcels", [&dem] { return dem.memoryBytes(); }});
+    std::vector<std::string> wallPatches;
+    if (state.mesh)
+        for (const BoundaryParams& b : params.boundaries)
+            if ((b.type == "wall" || b.type == "slip_wall") && state.mesh->findPatch(b.name) >= 0)
+                wallPatches.push_back(b.name);
+    WallContacts* walls = nullptr;
+    if (!wallPatches.empty()) {
+        auto surface = std::make_shared<const mesh::WallSurface>(*state.mesh, wallPatches);
+        walls = &state.emplace<WallContacts>(dem, std::move(surface));
+        state.memory.push_back({"walls", [walls] { return walls->memoryBytes(); }});
+    }
+    const bool rolling = dem.rollingModel() != nullptr;
+    using graph::StepContext;
+    std::vector<graph::Task> tasks;
+    auto task = [&](std::string name, std::vector<std::string> reads, std::vector<std::string> previous,
+                    std::vector<std::string> writes, std::function<void(const StepContext&)> body) {
+        tasks.push_back({std::move(name), std::move(reads), std::move(previous), std::move(writes), std::move(body)});
+    };
+    task("dem.drift", {}, {"dem.force", "dem.velocity"}, {"dem.position"},
+         [&dem](const StepContext& c) { dem.drift(c.dt); });
+    task("dem.neighbours", {"dem.position"}, {}, {"dem.neighbours"}, [&dem](const StepContext&) { dem.updateNeighbours(); });
+    task("dem.pair_contacts", {"dem.neighbours"}, {}, {"dem.pair_contacts"},
+         [&dem](const StepContext& c) { dem.computePairContacts(c.dt); });
+    std::vector<std::string> gathered{"dem.pair_contacts"};
+    if (walls) {
+        // After the neighbour update: a spatial sort reorders the wall slots.
+        task("dem.walls", {"dem.neighbours"}, {}, {"dem.walls"}, [walls](const StepContext& c) { walls->compute(c.dt); });
+        gathered.push_back("dem.walls");
+    }
+    if (rolling) {
+        task("dem.rolling", {"dem.pair_contacts"}, {}, {"dem.rolling"},
+             [&dem](const StepContext& c) { dem.computeRolling(c.dt); });
+        gathered.push_back("dem.rolling");
+    }
+    std::vector<std::string> previous;
+    if (params.gas) previous.push_back("coupling.fluid_force");
+    task("dem.gather", gathered, previous, {"dem.force"}, [&dem](const StepContext&) { dem.gather(); });
+    task("dem.integrate", {"dem.force"}, {}, {"dem.velocity"},
+         [&dem](const StepContext& c) { dem.finish(c.dt, c.step); });
+    return tasks;
+}
+
+} // namespace
+
+CGDEM_REGISTER_EFFECT(graph::Effect{
+    "dem", graph::Phase::DemSubstep,
+    "soft-sphere DEM of coarse-grained parcels: Verlet list, pair and wall contacts, velocity Verlet",
+    [](const CaseParams& p) { return p.particles.has_value(); }, makeDemTasks});
+
+} // namespace cgdem::dem
