@@ -93,7 +93,7 @@ std::vector<SectionSchema> buildSchema() {
     sections.push_back({"case", SectionKind::Table, false, "Case identity.",
         {key("name", VT::String, std::nullopt, textCheck(checkNonEmpty, "non-empty"), "",
              "Case name used for the output folder; default: the case folder's name."),
-         key("gravity", VT::Vector3, Vector3{0.0, 0.0, -9.81}, {}, "m/s2", "Gravitational acceleration.")}, std::nullopt});
+         key("gravity", VT::Vector3, std::array<double, 3>{0.0, 0.0, -9.81}, {}, "m/s2", "Gravitational acceleration.")}, std::nullopt});
 
     sections.push_back({"mesh", SectionKind::Table, true, "The gmsh mesh; its physical surface groups name the boundaries.",
         {required(key("file", VT::String, std::nullopt, textCheck(checkMeshFile, "*.geo or *.msh"), "",

@@ -34,8 +34,9 @@ DemSettings DemSettings::fromParams(const CaseParams& params) {
     requireRange(p.friction >= 0.0, "particles.friction", "μ ≥ 0", p.friction);
     requireRange(p.rollingFriction >= 0.0, "particles.rolling_friction", "μ_r ≥ 0", p.rollingFriction);
     requireRange(p.rollingDamping >= 0.0, "particles.rolling_damping", "η_r ≥ 0", p.rollingDamping);
-    requireRange(p.characteristicVelocity > 0.0, "particles.characteristic_velocity", "V_c > 0",
-                 p.characteristicVelocity);
+    if (p.contact == "linear_spring_dashpot")
+        requireRange(p.characteristicVelocity > 0.0, "particles.characteristic_velocity", "V_c > 0",
+                     p.characteristicVelocity);
     requireRange(p.neighbourSkin > 0.0, "particles.neighbour_skin", "a skin > 0 (fraction of the diameter)",
                  p.neighbourSkin);
     DemSettings s;
