@@ -32,7 +32,7 @@ RunReport makeRunReport(const graph::Simulation& simulation, const CaseParams& p
     const auto& state = simulation.state();
     for (const auto& m : state.memory) r.memoryBytes.emplace_back(m.name, m.bytes());
     r.peakResidentBytes = peakResidentBytes();
-    if (auto it = state.summaryValues.find("parcels"); it != state.summaryValues.end()) r.parcels = it->second();
+    if (auto it = state.summaryCounts.find("parcels"); it != state.summaryCounts.end()) r.parcels = static_cast<double>(it->second());
     if (wallSeconds > 0.0) {
         r.parcelStepsPerSecond = r.parcels * static_cast<double>(simulation.demSteps()) / wallSeconds;
         if (params.gas) r.cellStepsPerSecond = static_cast<double>(state.mesh->nCells()) * state.step / wallSeconds;
@@ -85,6 +85,7 @@ void writeSummary(const RunReport& r, const graph::Simulation& simulation, const
     for (const auto* e : simulation.scene().effects) effects.push_back(e->name);
     s.set("effects", effects);
     for (const auto& [key, value] : state.summaryValues) s.set(key, value());
+    for (const auto& [key, value] : state.summaryCounts) s.set(key, value());
     s.write(path);
 }
 

@@ -2,9 +2,10 @@
 // contributes one task per phase, each declaring the fields it reads and writes (DESIGN.md "Data flow"):
 //   dem.drift (½ kick + drift) → dem.neighbours → dem.pair_contacts → [dem.walls] → [dem.rolling] →
 //   dem.gather (with the held fluid force of the previous coupling step) → dem.integrate (½ kick, NaN check).
-// dem.walls exists only when the mesh has wall patches, dem.rolling only when rolling_friction > 0.
+// dem.walls exists only when the mesh has solid patches, dem.rolling only when rolling_friction > 0.
 #include <memory>
 
+#include "engine/dem/DemSetup.hpp"
 #include "engine/dem/DemSystem.hpp"
 #include "engine/dem/WallContacts.hpp"
 #include "engine/graph/Effect.hpp"
@@ -15,13 +16,13 @@ namespace cgdem::dem {
 namespace {
 
 std::vector<graph::Task> makeDemTasks(const CaseParams& params, graph::SimulationState& state) {
-    DemSystem& dem = state.emplace<DemSystem>(DemSettings::fromParams(params));
-    state.memory.push_back({"parcels", [&dem] { return dem.memoryBytes(); }});
+    DemSystem& dem = demSystemOf(params, state);
+    // Every boundary but a pressure outlet is solid for parcels: walls, and inlets (the distributor plate
+    // of a fluidized bed lets gas through, not particles). Parcels leave only through outlets.
     std::vector<std::string> wallPatches;
     if (state.mesh)
         for (const BoundaryParams& b : params.boundaries)
-            if ((b.type == "wall" || b.type == "slip_wall") && state.mesh->findPatch(b.name) >= 0)
-                wallPatches.push_back(b.name);
+            if (b.type != "pressure_outlet" && state.mesh->findPatch(b.name) >= 0) wallPatches.push_back(b.name);
     WallContacts* walls = nullptr;
     if (!wallPatches.empty()) {
         auto surface = std::make_shared<const mesh::WallSurface>(*state.mesh, wallPatches);

@@ -12,7 +12,7 @@
 namespace cgdem::dem {
 
 std::size_t fillBox(DemSystem& dem, const FillBox& box, std::size_t count, double primaryDiameter, unsigned seed,
-                    std::size_t attemptsPerParcel) {
+                    std::size_t attemptsPerParcel, const std::function<bool(const Vec3&, double)>& accept) {
     const double diameter = dem.settings().coarseGraining.scaleFactor * primaryDiameter;
     const double radius = 0.5 * diameter;
     const Vec3 lower = box.lower + Vec3::Constant(radius), upper = box.upper - Vec3::Constant(radius);
@@ -45,7 +45,7 @@ std::size_t fillBox(DemSystem& dem, const FillBox& box, std::size_t count, doubl
                     for (const Vec3& other : it->second)
                         if ((other - x).squaredNorm() < diameter * diameter) { free = false; break; }
                 }
-        if (!free) continue;
+        if (!free || (accept && !accept(x, radius))) continue;
         grid[hash(c.x(), c.y(), c.z())].push_back(x);
         dem.insert(x, Vec3::Zero(), primaryDiameter);
         ++placed;

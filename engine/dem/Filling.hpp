@@ -4,6 +4,7 @@
 // parcel placed so far (a hash grid of cell = diameter makes each test O(1)). Deterministic for a seed.
 // Settling under gravity afterwards is the caller's run (DemSystem::step until the kinetic energy is small).
 #include <cstddef>
+#include <functional>
 
 #include "engine/dem/DemSystem.hpp"
 
@@ -17,7 +18,9 @@ struct FillBox {
 // Inserts `count` parcels of primary diameter d0 (parcel diameter l d0) into the box; returns the number
 // placed. Throws InputError("particles.count: ...") when the box cannot hold them within the attempts
 // (random sequential addition jams near a solids fraction of 0.38).
+// `accept`, when given, must also hold for a candidate centre and radius (e.g. inside a curved mesh).
 std::size_t fillBox(DemSystem& dem, const FillBox& box, std::size_t count, double primaryDiameter, unsigned seed,
-                    std::size_t attemptsPerParcel = 200);
+                    std::size_t attemptsPerParcel = 200,
+                    const std::function<bool(const Vec3& centre, double radius)>& accept = {});
 
 } // namespace cgdem::dem

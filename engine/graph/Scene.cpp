@@ -46,15 +46,14 @@ StepGraph StepGraph::build(const Scene& scene, const CaseParams& params, Simulat
         std::vector<std::string> innerInputs(inputs);
         innerInputs.insert(innerInputs.end(), externalReads.begin(), externalReads.end());
         innerInputs.insert(innerInputs.end(), externalPrevious.begin(), externalPrevious.end());
-        result.dem_.emplace(TaskGraph::build(std::move(demTasks), innerInputs));
+        result.dem_ = std::make_unique<TaskGraph>(TaskGraph::build(std::move(demTasks), innerInputs));
         Task composite;
         composite.name = "dem.substeps";
         composite.reads.assign(externalReads.begin(), externalReads.end());
         composite.readsPrevious.assign(externalPrevious.begin(), externalPrevious.end());
         composite.writes.assign(innerWrites.begin(), innerWrites.end());
-        TaskGraph* inner = &*result.dem_;
-        const int* substeps = &result.demSubsteps_;
-        composite.body = [inner, substeps](const StepContext& context) {
+        TaskGraph* inner = result.dem_.get();
+        composite.body = [inner, substeps = result.demSubsteps_](const StepContext& context) {
             StepContext sub = context;
             sub.dt = context.dt / *substeps;
             for (int s = 0; s < *substeps; ++s) {
@@ -88,7 +87,7 @@ std::vector<TaskTime> StepGraph::profile() const {
 std::string StepGraph::describe() const {
     std::ostringstream out;
     out << "step graph\n" << outer_.describe();
-    if (dem_) out << "\ndem.substeps (inner graph, run " << demSubsteps_ << "x per step)\n" << dem_->describe();
+    if (dem_) out << "\ndem.substeps (inner graph, run " << *demSubsteps_ << "x per step)\n" << dem_->describe();
     return out.str();
 }
 

@@ -2,7 +2,7 @@
 // The scene: which effects a case calls for, and the step graph built from them. The DEM sub-step effects
 // form an inner graph run k times by one outer node ("dem.substeps"), which the outer graph runs
 // concurrently with the gas branch; coupling and output tasks follow from their declared fields.
-#include <optional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -33,20 +33,21 @@ public:
                            const std::vector<std::string>& inputs = {});
     // Runs one coupling step: the DEM branch runs `demSubsteps` sub-steps of `context.dt / demSubsteps`.
     void step(const StepContext& context);
-    void setDemSubsteps(int substeps) { demSubsteps_ = substeps; }
-    int demSubsteps() const { return demSubsteps_; }
+    void setDemSubsteps(int substeps) { *demSubsteps_ = substeps; }
+    int demSubsteps() const { return *demSubsteps_; }
 
     const TaskGraph& outer() const { return outer_; }
-    const TaskGraph* dem() const { return dem_ ? &*dem_ : nullptr; }
+    const TaskGraph* dem() const { return dem_.get(); }
     std::vector<TaskTime> profile() const;   // every node of both graphs
     std::string describe() const;
     std::string dot() const;
 
 private:
     TaskGraph outer_ = TaskGraph::build({});
-    std::optional<TaskGraph> dem_;
+    // Heap-held so that the composite node's pointers survive moves of the StepGraph.
+    std::unique_ptr<TaskGraph> dem_;
     std::vector<Phase> outerPhases_;
-    int demSubsteps_ = 1;
+    std::shared_ptr<int> demSubsteps_ = std::make_shared<int>(1);
 };
 
 } // namespace cgdem::graph

@@ -15,9 +15,12 @@ TimeStepping chooseTimeStepping(const CaseParams& params, std::optional<double> 
             t.demDt = t.couplingDt / t.demSubsteps;
         }
     } else if (demDt) {
-        t.demSubsteps = std::max(1, static_cast<int>(std::floor(kPureDemCouplingStep / *demDt)));
-        t.demDt = *demDt;
-        t.couplingDt = t.demDt * t.demSubsteps;
+        // Whole coupling steps up to the end time, each a whole number of DEM steps no longer than asked.
+        const double end = params.time.end;
+        const long couplingSteps = std::max(1L, static_cast<long>(std::ceil(end / kPureDemCouplingStep * (1.0 - 1e-12))));
+        t.couplingDt = end / static_cast<double>(couplingSteps);
+        t.demSubsteps = std::max(1, static_cast<int>(std::ceil(t.couplingDt / *demDt * (1.0 - 1e-12))));
+        t.demDt = t.couplingDt / t.demSubsteps;
     } else {
         throw std::invalid_argument("nothing to simulate: the case has neither [gas] nor [particles]");
     }

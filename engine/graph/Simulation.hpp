@@ -14,8 +14,8 @@ struct TimeStepping {
     int demSubsteps = 0;       // DEM steps per coupling step
 };
 
-// Without gas the outer step only paces output and progress: the largest whole number of DEM steps not
-// above this [s].
+// Without gas the outer step only paces output and progress: the end time cut into whole steps of at most
+// this length [s], each a whole number of DEM steps (the DEM step shortened, never lengthened, to fit).
 inline constexpr double kPureDemCouplingStep = 1e-3;
 
 TimeStepping chooseTimeStepping(const CaseParams& params, std::optional<double> demDt);

@@ -9,6 +9,9 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <typeindex>
+#include <typeinfo>
+#include <utility>
 #include <vector>
 
 #include "engine/graph/CaseParams.hpp"
@@ -40,6 +43,7 @@ struct SimulationState {
 
     // Scalars for summary.json and the log by dotted key ("parcels", "conservation.parcels_lost", ...).
     std::map<std::string, std::function<double()>> summaryValues;
+    std::map<std::string, std::function<long long()>> summaryCounts;   // integers (parcel counts, ...)
 
     // Each subsystem reports its heap bytes under a name ("mesh", "parcels", "gas", ...) for the summary.
     struct MemoryReporter {
@@ -54,13 +58,21 @@ struct SimulationState {
     T& emplace(Args&&... args) {
         auto owned = std::make_shared<T>(std::forward<Args>(args)...);
         T& ref = *owned;
-        subsystems_.push_back(std::move(owned));
+        subsystems_.push_back({std::type_index(typeid(T)), std::move(owned)});
         return ref;
+    }
+    // The first subsystem of type T, or nullptr: effects of one family share their subsystem this way
+    // whatever order they are built in.
+    template <class T>
+    T* find() const {
+        for (const auto& [type, pointer] : subsystems_)
+            if (type == std::type_index(typeid(T))) return static_cast<T*>(pointer.get());
+        return nullptr;
     }
     ~SimulationState() { while (!subsystems_.empty()) subsystems_.pop_back(); }
 
 private:
-    std::vector<std::shared_ptr<void>> subsystems_;
+    std::vector<std::pair<std::type_index, std::shared_ptr<void>>> subsystems_;
 };
 
 } // namespace cgdem::graph

@@ -1,0 +1,105 @@
+#include "engine/dem/DemSetup.hpp"
+
+#include <cmath>
+#include <regex>
+
+#include <fmt/format.h>
+
+#include "engine/dem/Filling.hpp"
+#include "mesh/InputError.hpp"
+#include "mesh/PointLocator.hpp"
+
+namespace cgdem::dem {
+
+std::size_t parcelCount(const ParticleParams& particles, double scaleFactor) {
+    if (particles.countOf == "parcels") return static_cast<std::size_t>(particles.count);
+    return static_cast<std::size_t>(std::llround(static_cast<double>(particles.count) / std::pow(scaleFactor, 3)));
+}
+
+void fillFromParams(DemSystem& dem, const CaseParams& params, const mesh::Mesh& mesh) {
+    const ParticleParams& particles = *params.particles;
+    const std::size_t count = parcelCount(particles, dem.settings().coarseGraining.scaleFactor);
+    if (count == 0) return;
+    Vec3 lo = mesh.points.front(), hi = lo;
+    for (const Vec3& p : mesh.points) { lo = lo.cwiseMin(p); hi = hi.cwiseMax(p); }
+    FillBox box{lo, hi};
+    const std::string number = R"(\s*([-+0-9.eE]+)\s*)";
+    const std::regex boxPattern(R"(\s*box\s*\[)" + number + "," + number + "," + number + R"(\]\s*\[)" + number + "," +
+                                number + "," + number + R"(\]\s*)");
+    const std::regex belowPattern(R"(\s*below)" + number);
+    std::smatch match;
+    if (std::regex_match(particles.fill, match, boxPattern)) {
+        box.lower = Vec3(std::stod(match[1]), std::stod(match[2]), std::stod(match[3]));
+        box.upper = Vec3(std::stod(match[4]), std::stod(match[5]), std::stod(match[6]));
+        box.lower = box.lower.cwiseMax(lo);
+        box.upper = box.upper.cwiseMin(hi);
+    } else if (std::regex_match(particles.fill, match, belowPattern)) {
+        box.upper.z() = std::min(hi.z(), std::stod(match[1]));
+    } else {
+        throw InputError(fmt::format("particles.fill = \"{}\": expected \"box [x0,y0,z0] [x1,y1,z1]\" or \"below <z>\"", particles.fill));
+    }
+    if (!(box.upper.array() > box.lower.array()).all())
+        throw InputError(fmt::format("particles.fill = \"{}\": the region does not overlap the mesh", particles.fill));
+
+    const mesh::PointLocator locator(mesh);
+    // The centre and 14 points of the sphere (6 axis, 8 diagonal) must lie in the mesh.
+    std::vector<Vec3> directions{Vec3::UnitX(), -Vec3::UnitX(), Vec3::UnitY(), -Vec3::UnitY(), Vec3::UnitZ(), -Vec3::UnitZ()};
+    for (int sx : {-1, 1}) for (int sy : {-1, 1}) for (int sz : {-1, 1}) directions.push_back(Vec3(sx, sy, sz).normalized());
+    auto inside = [&](const Vec3& centre, double radius) {
+        const mesh::Index cell = locator.locate(centre);
+        if (cell < 0) return false;
+        for (const Vec3& d : directions) if (locator.locate(centre + radius * d, cell) < 0) return false;
+        return true;
+    };
+    fillBox(dem, box, count, particles.diameter, particles.seed, 200, inside);
+}
+
+namespace {
+// Flattened views of Vec3 columns (Eigen::Vector3d is three contiguous doubles).
+std::span<const double> flat(const std::vector<Vec3>& v) { return {v.empty() ? nullptr : v.front().data(), 3 * v.size()}; }
+} // namespace
+
+DemSystem& demSystemOf(const CaseParams& params, graph::SimulationState& state) {
+    if (DemSystem* existing = state.find<DemSystem>()) return *existing;
+    DemSystem& dem = state.emplace<DemSystem>(DemSettings::fromParams(params));
+    if (state.mesh) fillFromParams(dem, params, *state.mesh);
+    state.demDt = dem.settings().dt;
+    state.memory.push_back({"parcels", [&dem] { return dem.memoryBytes(); }});
+
+    // Output: parcels_*.vtp columns. Diameters are derived, so they live in a buffer refreshed on demand.
+    auto diameter = std::make_shared<std::vector<double>>();
+    state.parcelPositions = [&dem] { return flat(dem.parcels.position); };
+    auto& fields = state.parcelFields;
+    fields.push_back({"diameter", 1, [&dem, diameter] {
+                          diameter->resize(dem.parcels.size());
+                          for (std::size_t i = 0; i < diameter->size(); ++i) (*diameter)[i] = 2.0 * dem.parcels.radius[i];
+                          return std::span<const double>(*diameter);
+                      }, {}});
+    fields.push_back({"primary_diameter", 1, [&dem] { return std::span<const double>(dem.parcels.primaryDiameter); }, {}});
+    fields.push_back({"scale_factor", 1, [&dem] { return std::span<const double>(dem.parcels.scaleFactor); }, {}});
+    fields.push_back({"mass", 1, [&dem] { return std::span<const double>(dem.parcels.mass); }, {}});
+    fields.push_back({"velocity", 3, [&dem] { return flat(dem.parcels.velocity); }, {}});
+    fields.push_back({"force", 3, [&dem] { return flat(dem.parcels.force); }, {}});
+    if (dem.parcels.rotation)
+        fields.push_back({"angular_velocity", 3, [&dem] { return flat(dem.parcels.angularVelocity); }, {}});
+    fields.push_back({"id", 1, {}, [&dem] { return std::span<const std::int64_t>(dem.parcels.id); }});
+
+    // Summary: counts that must balance, and health.
+    auto& counts = state.summaryCounts;
+    counts["parcels"] = [&dem] { return static_cast<long long>(dem.parcels.size()); };
+    counts["conservation.parcels_inserted"] = [&dem] { return dem.counters.inserted; };
+    counts["conservation.parcels_exited"] = [&dem] { return dem.counters.exited; };
+    counts["conservation.parcels_lost"] = [&dem] { return dem.counters.lost; };
+    auto& summary = state.summaryValues;
+    summary["particles_represented"] = [&dem] {
+        double sum = 0.0;
+        for (double l : dem.parcels.scaleFactor) sum += l * l * l;
+        return sum;
+    };
+    summary["scale_factor"] = [&dem] { return dem.settings().coarseGraining.scaleFactor; };
+    summary["health.max_overlap_rel"] = [&dem] { return dem.maxOverlapRelative(); };
+    summary["dem.kinetic_energy_j"] = [&dem] { return dem.kineticEnergy(); };
+    return dem;
+}
+
+} // namespace cgdem::dem

@@ -1,0 +1,165 @@
+// `cgdem run` end to end on a tiny pure-DEM scene: the output folder holds what DESIGN.md promises, the
+// VTK files read back with the counts summary.json reports, the resolved config reloads to the same
+// parameters, and the real scene holds only the effects it calls for.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+#include <vtkPointData.h>
+#include <vtkPolyData.h>
+#include <vtkSmartPointer.h>
+#include <vtkXMLDataParser.h>
+#include <vtkXMLPolyDataReader.h>
+
+#include "engine/graph/Simulation.hpp"
+#include "io/CaseMesh.hpp"
+#include "io/Config.hpp"
+
+using namespace cgdem;
+using ::testing::HasSubstr;
+
+namespace {
+
+const std::filesystem::path kTmp = std::filesystem::path(CGDEM_TEST_TMP);
+
+std::filesystem::path writeTinyCase() {
+    const auto dir = kTmp / "tiny";
+    std::filesystem::create_directories(dir);
+    std::ofstream(dir / "case.toml") << R"([case]
+name = "tiny"
+[mesh]
+file = ")" << (std::filesystem::path(CGDEM_SOURCE_DIR) / "cases/demo/demo.geo").string() << R"("
+size = 0.01
+[boundary.inlet]
+type = "wall"
+[boundary.outlet]
+type = "pressure_outlet"
+[boundary.walls]
+type = "wall"
+[particles]
+density = 2523.0
+diameter = 3e-3
+count = 200
+count_of = "parcels"
+fill = "box [0, 0, 0.05] [0.05, 0.05, 0.2]"
+restitution = 0.9
+[time]
+end = 0.02
+[output]
+vtk_interval = 0.01
+)";
+    return dir;
+}
+
+int run(const std::string& arguments, std::string* output = nullptr) {
+    const std::string command = "timeout 300 " + std::string(CGDEM_BINARY) + " " + arguments + " 2>&1";
+    FILE* pipe = popen(command.c_str(), "r");
+    std::array<char, 4096> buffer{};
+    std::string text;
+    while (std::fgets(buffer.data(), buffer.size(), pipe)) text += buffer.data();
+    const int status = pclose(pipe);
+    if (output) *output = text;
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+} // namespace
+
+TEST(RunCase, WritesSeriesSummaryAndResolvedConfig) {
+    const auto dir = writeTinyCase();
+    const auto out = dir / "out";
+    std::filesystem::remove_all(out);
+    std::string log;
+    ASSERT_EQ(run("run " + dir.string() + " --out " + out.string() + " --threads 2", &log), 0) << log;
+    EXPECT_THAT(log, HasSubstr("dem.pair_contacts"));   // the profile table
+    for (const char* file : {"case.pvd", "summary.json", "case.resolved.toml", "log.txt", "parcels_000000.vtp", "parcels_000002.vtp"})
+        EXPECT_TRUE(std::filesystem::exists(out / file)) << file;
+    EXPECT_FALSE(std::filesystem::exists(out / "gas_000000.vtu")) << "a pure DEM run writes no gas cells";
+
+    nlohmann::json summary;
+    std::ifstream(out / "summary.json") >> summary;
+    EXPECT_EQ(summary["case"], "tiny");
+    EXPECT_EQ(summary["threads"], 2);
+    EXPECT_EQ(summary["parcels"], 200);
+    EXPECT_EQ(summary["conservation"]["parcels_lost"], 0);
+    EXPECT_EQ(summary["conservation"]["parcels_inserted"].get<long>() - summary["conservation"]["parcels_exited"].get<long>() -
+                  summary["conservation"]["parcels_lost"].get<long>(),
+              summary["parcels"].get<long>());
+    EXPECT_DOUBLE_EQ(summary["time"]["end_s"].get<double>(), 0.02);
+    EXPECT_EQ(summary["time"]["steps_gas"], 0);
+    EXPECT_GT(summary["time"]["steps_dem"].get<long>(), 0);
+    EXPECT_NEAR(summary["time"]["steps_dem"].get<double>() * summary["time"]["dt_dem_s"].get<double>(), 0.02, 1e-12);
+    EXPECT_NEAR(summary["mesh"]["volume_m3"].get<double>(), 0.05 * 0.05 * 0.2, 1e-15);
+    ASSERT_TRUE(summary["task_time_s"].contains("dem.pair_contacts"));
+    double inner = 0.0;
+    for (auto& [name, seconds] : summary["task_time_s"].items())
+        if (name != "dem.substeps" && name != "dem.locate") inner += seconds.get<double>();
+    EXPECT_LE(inner, summary["task_time_s"]["dem.substeps"].get<double>() * 1.001) << "inner nodes run inside the composite";
+    EXPECT_LE(summary["task_time_s"]["dem.substeps"].get<double>(), summary["wall_time_s"].get<double>());
+
+    // The series lists the three parcel snapshots with their times, and the last one has every parcel.
+    auto parser = vtkSmartPointer<vtkXMLDataParser>::New();
+    parser->SetFileName((out / "case.pvd").string().c_str());
+    ASSERT_EQ(parser->Parse(), 1);
+    vtkXMLDataElement* collection = parser->GetRootElement()->FindNestedElementWithName("Collection");
+    ASSERT_NE(collection, nullptr);
+    ASSERT_EQ(collection->GetNumberOfNestedElements(), 3);
+    const double times[] = {0.0, 0.01, 0.02};
+    for (int i = 0; i < 3; ++i) {
+        vtkXMLDataElement* dataset = collection->GetNestedElement(i);
+        EXPECT_NEAR(std::stod(dataset->GetAttribute("timestep")), times[i], 1e-12);
+        EXPECT_EQ(std::string(dataset->GetAttribute("file")), "parcels_00000" + std::to_string(i) + ".vtp");
+    }
+    auto reader = vtkSmartPointer<vtkXMLPolyDataReader>::New();
+    reader->SetFileName((out / "parcels_000002.vtp").string().c_str());
+    reader->Update();
+    vtkPolyData* parcels = reader->GetOutput();
+    EXPECT_EQ(parcels->GetNumberOfPoints(), 200);
+    for (const char* array : {"diameter", "primary_diameter", "scale_factor", "velocity", "angular_velocity", "force", "id", "mass"})
+        EXPECT_NE(parcels->GetPointData()->GetArray(array), nullptr) << array;
+
+    // The resolved config is a complete config: it loads to the same parameters.
+    const CaseParams original = io::loadConfig(dir);
+    std::filesystem::copy_file(out / "case.resolved.toml", dir / "resolved.toml", std::filesystem::copy_options::overwrite_existing);
+    CaseParams reloaded = io::loadConfig(dir / "resolved.toml");
+    reloaded.configFile = original.configFile;
+    for (std::size_t b = 0; b < reloaded.boundaries.size(); ++b) reloaded.boundaries[b].line = original.boundaries[b].line;
+    EXPECT_TRUE(reloaded == original);
+}
+
+TEST(RunCase, ResultsDoNotDependOnTheThreadCount) {
+    const auto dir = writeTinyCase();
+    for (int threads : {1, 2}) {
+        const auto out = dir / ("threads" + std::to_string(threads));
+        ASSERT_EQ(run("run " + dir.string() + " --quiet --end 0.01 --threads " + std::to_string(threads) + " --out " + out.string()), 0);
+    }
+    auto read = [](const std::filesystem::path& file) {
+        std::ifstream in(file, std::ios::binary);
+        return std::string(std::istreambuf_iterator<char>(in), {});
+    };
+    EXPECT_EQ(read(dir / "threads1" / "parcels_000001.vtp"), read(dir / "threads2" / "parcels_000001.vtp"));
+}
+
+TEST(RunCase, RealPureDemSceneHasNoGasOrCouplingNodes) {
+    const CaseParams params = io::loadConfig(writeTinyCase());
+    graph::Simulation simulation(params, io::loadCaseMesh(params));
+    for (const auto& task : simulation.graph().profile()) {
+        EXPECT_THAT(task.name, ::testing::Not(::testing::StartsWith("gas.")));
+        EXPECT_THAT(task.name, ::testing::Not(::testing::StartsWith("coupling.")));
+    }
+    ASSERT_NE(simulation.graph().dem(), nullptr);
+    // Rotation on, rolling friction 0: a rolling node would be a node the scene did not ask for.
+    for (const auto& task : simulation.graph().dem()->tasks()) EXPECT_NE(task.name, "dem.rolling");
+}
+
+TEST(RunCase, UnwritableOutputFolderFailsLoudly) {
+    const auto dir = writeTinyCase();
+    std::ofstream(dir / "a_file") << "x";
+    std::string log;
+    EXPECT_EQ(run("run " + dir.string() + " --quiet --out " + (dir / "a_file" / "out").string(), &log), 1);
+    EXPECT_THAT(log, HasSubstr("a_file/out"));
+}
