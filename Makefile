@@ -3,7 +3,7 @@ BUILD ?= build
 JOBS ?= $(shell nproc)
 DEBIAN_PACKAGES = cmake make g++ pkg-config libtbb-dev libeigen3-dev libvtk9-dev libtomlplusplus-dev \
   libcli11-dev libspdlog-dev libfmt-dev nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev \
-  libgmsh-dev libmetis-dev
+  libgmsh-dev libmetis-dev python3-matplotlib
 
 .PHONY: deps build demo test bench clean
 

@@ -10,13 +10,19 @@
 #include <tbb/global_control.h>
 #include <tbb/info.h>
 
+#include "engine/graph/CheckpointStream.hpp"
 #include "engine/graph/Simulation.hpp"
 #include "io/AtomicFile.hpp"
 #include "io/CaseMesh.hpp"
+#include "io/Checkpoint.hpp"
 #include "io/Config.hpp"
+#include "io/Probes.hpp"
+#include "io/ProbesCsv.hpp"
 #include "io/Progress.hpp"
 #include "io/PvdSeries.hpp"
 #include "io/RunReport.hpp"
+#include "io/RunStatistics.hpp"
+#include "io/StopSignal.hpp"
 #include "io/SummaryJson.hpp"
 #include "io/VtkWriter.hpp"
 
@@ -54,6 +60,17 @@ void writeSnapshot(const graph::SimulationState& state, const std::filesystem::p
     }
 }
 
+// True when the step from `previous` to `now` crossed a multiple of `interval` (never for interval 0).
+bool crossed(double previous, double now, double interval) {
+    return interval > 0.0 && std::floor(now / interval + 1e-9) > std::floor(previous / interval + 1e-9);
+}
+
+// The run loop's own counters that a restart must continue with.
+struct OutputCounters {
+    std::int32_t nextSnapshot = 0;
+    std::int32_t nextCheckpointSlot = 0;
+};
+
 } // namespace
 
 RunResult runCase(const CaseParams& caseParams, const RunOptions& options) {
@@ -71,40 +88,107 @@ RunResult runCase(const CaseParams& caseParams, const RunOptions& options) {
     writeFileAtomically(result.outDir / "case.resolved.toml", resolvedToml(params));
 
     auto logger = std::make_shared<spdlog::logger>(
-        "cgdem", std::make_shared<spdlog::sinks::basic_file_sink_mt>((result.outDir / "log.txt").string(), true));
+        "cgdem", std::make_shared<spdlog::sinks::basic_file_sink_mt>((result.outDir / "log.txt").string(), !options.restartFrom.empty() ? false : true));
     logger->flush_on(spdlog::level::info);
     logger->info("case {} from {}, {} threads", params.name, params.configFile.string(), threads);
 
     const auto mesh = loadCaseMesh(params);
     logger->info("mesh {}: {} cells, {} faces, volume {:.6g} m3", mesh->source, mesh->nCells(), mesh->nFaces(), mesh->totalVolume());
-    graph::Simulation simulation(params, mesh);
+    graph::Simulation simulation(params, mesh, options.registry ? *options.registry : graph::EffectRegistry::instance());
+    graph::SimulationState& state = simulation.state();
     const graph::TimeStepping& stepping = simulation.stepping();
     logger->info("coupling step {:.6g} s, DEM step {:.6g} s ({} sub-steps)", stepping.couplingDt, stepping.demDt, stepping.demSubsteps);
     for (const auto* effect : simulation.scene().effects) logger->info("effect {} ({})", effect->name, graph::phaseName(effect->phase));
 
-    PvdSeries pvd(result.outDir / "case.pvd");
-    int outputIndex = 0;
-    writeSnapshot(simulation.state(), result.outDir, outputIndex++, 0.0, pvd);
-    const double interval = params.output.vtkInterval;
-    Progress progress(0.0, params.time.end, ProgressOptions{options.quiet});
+    // Probes and statistics; their state joins the checkpoint after the subsystems' sections.
+    const ProbeSampler sampler(params, state);
+    std::optional<VoidageProfile> profile;
+    if (const auto* voidage = findField(state.cellFields, "voidage")) {
+        (void)voidage;
+        profile.emplace(*mesh, params.output.profileBins);
+    }
+    RunStatistics statistics(sampler.columns(), params.output.statisticsFrom, profile ? profile->z().size() : 0);
+    OutputCounters counters;
+    namespace ck = graph::checkpoint;
+    state.checkpointSections.push_back({"io.output",
+        [&](std::ostream& out) { ck::write(out, counters); }, [&](std::istream& in) { counters = ck::read<OutputCounters>(in); }});
+    state.checkpointSections.push_back({"io.statistics", [&](std::ostream& out) { statistics.save(out); },
+                                        [&](std::istream& in) { statistics.load(in); }});
+    const std::string physics = physicsFingerprint(params);
+
+    auto sampleProbes = [&](double time) -> std::vector<double> {
+        std::vector<double> values = sampler.sample();
+        std::vector<double> slices;
+        if (profile && statistics.inWindow(time)) slices = profile->sample(findField(state.cellFields, "voidage")->real());
+        statistics.add(time, values, slices);
+        return values;
+    };
+
+    std::optional<PvdSeries> pvd;
+    std::optional<ProbesCsv> csv;
+    const std::filesystem::path pvdPath = result.outDir / "case.pvd", csvPath = result.outDir / "probes.csv";
+    if (!options.restartFrom.empty()) {
+        const CheckpointInfo info = readCheckpoint(options.restartFrom, state, physics);
+        result.restartStep = info.step;
+        logger->info("restarted from {} at step {} (t = {} s)", options.restartFrom.string(), info.step, info.time);
+        if (std::filesystem::exists(pvdPath)) {
+            pvd.emplace(PvdSeries::load(pvdPath));
+            pvd->dropAfter(info.time);
+        } else {
+            pvd.emplace(pvdPath);
+        }
+        csv.emplace(ProbesCsv::resume(csvPath, sampler.columns(), info.time));
+    } else {
+        pvd.emplace(pvdPath);
+        writeSnapshot(state, result.outDir, counters.nextSnapshot++, 0.0, *pvd);
+        csv.emplace(csvPath, sampler.columns());
+        csv->append(0.0, sampleProbes(0.0));
+    }
+
+    auto checkpoint = [&]() {
+        const auto path = checkpointPath(result.outDir, counters.nextCheckpointSlot++);
+        writeCheckpoint(path, state, physics);
+        result.lastCheckpoint = path;
+        logger->info("checkpoint {} at step {} (t = {} s)", path.string(), state.step, state.time);
+    };
+
+    const StopSignal stop;
+    Progress progress(state.time, params.time.end, ProgressOptions{options.quiet});
     const long lastStep = std::llround(params.time.end / stepping.couplingDt);
-    simulation.run(params.time.end, [&](const graph::StepContext& context) {
-        const auto& state = simulation.state();
-        // Output when this step crossed a multiple of the interval (or at the end when the interval is 0).
-        const double previous = context.time, now = state.time;
-        const bool crossed = interval > 0.0 && std::floor(now / interval + 1e-9) > std::floor(previous / interval + 1e-9);
-        if (crossed || state.step == lastStep) {
+    while (state.step < lastStep) {
+        const double previous = state.time;
+        // One coupling step per call, so the loop can stop cleanly between steps.
+        simulation.run(static_cast<double>(state.step + 1) * stepping.couplingDt);
+        const double now = state.time;
+        const bool last = state.step == lastStep;
+        if (crossed(previous, now, params.output.vtkInterval) || last) {
             progress.clear();
-            writeSnapshot(state, result.outDir, outputIndex++, now, pvd);
+            writeSnapshot(state, result.outDir, counters.nextSnapshot++, now, *pvd);
+        }
+        if (params.output.probeInterval == 0.0 || crossed(previous, now, params.output.probeInterval) || last)
+            csv->append(now, sampleProbes(now));
+        result.stopSignal = stop.received();
+        if (crossed(previous, now, params.output.checkpointInterval) || last || result.stopSignal != 0) {
+            progress.clear();
+            checkpoint();
         }
         progress.update(now, state.step, simulation.demSteps());
-    });
+        if (result.stopSignal != 0) {
+            logger->info("stopped by signal {} after step {} (t = {} s)", result.stopSignal, state.step, now);
+            break;
+        }
+    }
+    if (state.step == lastStep && result.lastCheckpoint.empty()) checkpoint();   // restart at the end: nothing stepped
     progress.finish();
-    result.steps = simulation.state().step;
+    result.steps = state.step;
     result.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wallStart).count();
 
     const RunReport report = makeRunReport(simulation, params, threads, result.wallSeconds);
-    writeSummary(report, simulation, params, result.outDir / "summary.json");
+    SummaryJson summary = makeSummary(report, simulation, params);
+    statistics.writeTo(summary, sampler.pressureColumns(), profile ? profile->z() : std::vector<double>{});
+    if (result.restartStep >= 0) summary.set("restart.from_step", result.restartStep);
+    if (result.stopSignal != 0) summary.set("interrupted.signal", result.stopSignal);
+    summary.write(result.outDir / "summary.json");
     const std::string table = formatProfileTable(report);
     logger->info("\n{}", table);
     if (!options.quiet) std::cout << table << std::flush;

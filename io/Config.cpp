@@ -560,6 +560,9 @@ OutputParams readOutput(Section& section, std::vector<Section>& probeSections, s
     OutputParams output;
     output.vtkInterval = section.take<double>("vtk_interval");
     output.statisticsFrom = section.take<double>("statistics_from");
+    output.probeInterval = section.take<double>("probe_interval");
+    output.checkpointInterval = section.take<double>("checkpoint_interval");
+    output.profileBins = static_cast<int>(section.take<long long>("profile_bins"));
     section.expectAllTaken();
     if (output.statisticsFrom >= time.end)
         fail(section.whereKey("statistics_from"),
@@ -700,7 +703,9 @@ Values timeValues(const TimeParams& time) {
 }
 
 Values outputValues(const OutputParams& output) {
-    return {{"vtk_interval", output.vtkInterval}, {"statistics_from", output.statisticsFrom}};
+    return {{"vtk_interval", output.vtkInterval}, {"statistics_from", output.statisticsFrom},
+            {"probe_interval", output.probeInterval}, {"checkpoint_interval", output.checkpointInterval},
+            {"profile_bins", static_cast<long long>(output.profileBins)}};
 }
 
 // TOML text of one value. Floats are written in their shortest round-trip form (toml++'s own writer

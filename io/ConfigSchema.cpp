@@ -206,7 +206,13 @@ std::vector<SectionSchema> buildSchema() {
 
     sections.push_back({"output", SectionKind::Table, false, "Output.",
         {key("vtk_interval", VT::Float, 0.05, nonNegative(), "s", "VTK output interval; 0 = only the final state."),
-         key("statistics_from", VT::Float, 0.0, nonNegative(), "s", "Start of the statistics window.")},
+         key("statistics_from", VT::Float, 0.0, nonNegative(), "s", "Start of the statistics window."),
+         key("probe_interval", VT::Float, 0.0, nonNegative(), "s",
+             "Interval of the probes.csv rows and statistics samples; 0 = every coupling step."),
+         key("checkpoint_interval", VT::Float, 0.0, nonNegative(), "s",
+             "Interval of checkpoints (alternating checkpoint_a.bin / checkpoint_b.bin); 0 = only on SIGINT/SIGTERM."),
+         key("profile_bins", VT::Integer, 0LL, range(atLeast(0.0), atMost(1e6)), "-",
+             "Bins of the axial voidage profile; 0 = the mesh's own z resolution (height / mean cell height).")},
         std::nullopt});
 
     sections.push_back({"output.probe", SectionKind::TableArray, false, "[[output.probe]]: a pressure tap.",

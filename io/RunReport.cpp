@@ -57,8 +57,12 @@ std::string formatProfileTable(const RunReport& r) {
     return out;
 }
 
-void writeSummary(const RunReport& r, const graph::Simulation& simulation, const CaseParams& params,
+void writeSummary(const RunReport& report, const graph::Simulation& simulation, const CaseParams& params,
                   const std::filesystem::path& path) {
+    makeSummary(report, simulation, params).write(path);
+}
+
+SummaryJson makeSummary(const RunReport& r, const graph::Simulation& simulation, const CaseParams& params) {
     SummaryJson s;
     const auto& state = simulation.state();
     const auto& stepping = simulation.stepping();
@@ -85,7 +89,7 @@ void writeSummary(const RunReport& r, const graph::Simulation& simulation, const
     for (const auto* e : simulation.scene().effects) effects.push_back(e->name);
     s.set("effects", effects);
     for (const auto& [key, value] : state.summaryValues) s.set(key, value());
-    s.write(path);
+    return s;
 }
 
 } // namespace cgdem::io

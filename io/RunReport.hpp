@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "engine/graph/Simulation.hpp"
+#include "io/SummaryJson.hpp"
 
 namespace cgdem::io {
 
@@ -24,6 +25,8 @@ struct RunReport {
 
 RunReport makeRunReport(const graph::Simulation& simulation, const CaseParams& params, int threads, double wallSeconds);
 std::string formatProfileTable(const RunReport& report);
+// The summary document of a run (callers add the probe statistics before writing it).
+SummaryJson makeSummary(const RunReport& report, const graph::Simulation& simulation, const CaseParams& params);
 void writeSummary(const RunReport& report, const graph::Simulation& simulation, const CaseParams& params,
                   const std::filesystem::path& path);
 // Peak resident set size of this process (Linux getrusage), bytes.

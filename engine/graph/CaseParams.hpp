@@ -124,6 +124,9 @@ struct PressureDropParams {
 struct OutputParams {
     double vtkInterval = 0.05;      // [s]; 0 = only the final state
     double statisticsFrom = 0.0;    // start of the statistics window [s]
+    double probeInterval = 0.0;     // probes.csv row interval [s]; 0 = every coupling step
+    double checkpointInterval = 0.0; // periodic checkpoint interval [s]; 0 = only on SIGINT/SIGTERM
+    int profileBins = 0;            // axial voidage profile bins; 0 = the mesh's own z resolution
     std::vector<ProbeParams> probes;
     std::vector<PressureDropParams> pressureDrops;
 

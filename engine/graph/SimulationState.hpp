@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <iosfwd>
 #include <map>
 #include <memory>
 #include <optional>
@@ -47,6 +48,19 @@ struct SimulationState {
         std::function<std::size_t()> bytes;
     };
     std::vector<MemoryReporter> memory;
+
+    // Everything a restart must restore for a bitwise-identical continuation (io/Checkpoint.hpp). Each
+    // subsystem that carries state from one step to the next (positions, velocities, contact history,
+    // counters, RNG state, solver fields, held exchange fields) registers one section under a unique name
+    // when its effect is built; the time loop's own step and time are saved by io. `load` runs on a state
+    // freshly built from the same config and mesh and must read exactly what `save` wrote (a short read or
+    // leftover bytes are refused). Helpers for arrays: engine/graph/CheckpointStream.hpp.
+    struct CheckpointSection {
+        std::string name;
+        std::function<void(std::ostream&)> save;
+        std::function<void(std::istream&)> load;
+    };
+    std::vector<CheckpointSection> checkpointSections;
 
     // Subsystems are owned through type-erased holders so that this header needs no physics headers; the
     // owning effect keeps a typed pointer. Destroyed in reverse order of creation.

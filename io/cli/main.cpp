@@ -1,6 +1,7 @@
-// The cgdem command line (DESIGN.md "Command contract"): run, check, graph, mesh. Exit code 0 on
+// The cgdem command line (DESIGN.md "Command contract"): run, check, graph, mesh, study. Exit code 0 on
 // success, 1 on bad input (one line naming file:line / key / entity first), 2 on a run that became
-// unstable; every exception ends here as one of these, never as a crash.
+// unstable, 128 + the signal (130 SIGINT, 143 SIGTERM) for a run stopped cleanly by a signal after writing
+// its checkpoint; every exception ends here as one of these, never as a crash.
 #include <CLI/CLI.hpp>
 
 #include <iostream>
@@ -16,6 +17,7 @@
 #include "io/CaseRun.hpp"
 #include "io/Config.hpp"
 #include "io/MeshReport.hpp"
+#include "io/Study.hpp"
 #include "mesh/InputError.hpp"
 
 using namespace cgdem;
@@ -63,6 +65,8 @@ int main(int argc, char** argv) {
     run->add_option("--out", out, "output folder (default out/<case name>)");
     run->add_option("--set", overrides, "override a config key: --set section.key=value (repeatable)");
     run->add_flag("--quiet", runOptions.quiet, "no progress line and no profile table");
+    std::string restart;
+    run->add_option("--restart", restart, "continue from a checkpoint (checkpoint_a.bin / checkpoint_b.bin of an earlier run)");
 
     auto* check = app.add_subcommand("check", "validate config and mesh, print what would run");
     check->add_option("case", casePath, "case folder or .toml")->required();
@@ -82,6 +86,18 @@ int main(int argc, char** argv) {
     meshCmd->add_option("--out", out, "folder for mesh.vtu (default out/<name>)");
     meshCmd->add_option("--set", overrides, "override a config key");
 
+    io::StudyOptions studyOptions;
+    std::vector<std::string> varies;
+    std::string reference;
+    auto* studyCmd = app.add_subcommand("study", "run variants of a case and tabulate their errors against a reference and their cost");
+    studyCmd->add_option("case", casePath, "case folder or .toml")->required();
+    studyCmd->add_option("--vary", varies, "KEY=V1,V2,...: one axis of the study (repeatable: cartesian product)")->required();
+    studyCmd->add_option("--reference", reference, "the reference variant: a value of the single axis or a variant label (default: the first)");
+    studyCmd->add_option("--end", end, "simulated end time of every variant [s]")->check(CLI::PositiveNumber);
+    studyCmd->add_option("--out", out, "study folder (default out/study_<case>)");
+    studyCmd->add_option("--set", overrides, "override a config key in every variant");
+    studyCmd->add_option("--threads", studyOptions.threads, "threads per variant (default: all)")->check(CLI::NonNegativeNumber);
+
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -93,13 +109,31 @@ int main(int argc, char** argv) {
             if (end > 0.0) runOptions.endTime = end;
             runOptions.outDir = out;
             const CaseParams params = io::loadConfig(casePath, overrides);
+            runOptions.restartFrom = restart;
             const io::RunResult result = io::runCase(params, runOptions);
+            if (result.stopSignal != 0) {
+                std::cerr << fmt::format("stopped by signal {} at step {}; checkpoint {}\n", result.stopSignal, result.steps,
+                                         result.lastCheckpoint.string());
+                return 128 + result.stopSignal;
+            }
             if (!runOptions.quiet) std::cout << "output in " << result.outDir.string() << "\n";
         } else if (*check || *graphCmd) {
             const CaseParams params = io::loadConfig(casePath, overrides);
             graph::Simulation simulation(params, io::loadCaseMesh(params));
             if (*check) printCheck(params, simulation);
             else std::cout << (dot ? simulation.graph().dot() : simulation.graph().describe());
+        } else if (*studyCmd) {
+            io::loadConfig(casePath, overrides);   // refuse a bad case once, not once per variant
+            studyOptions.casePath = casePath;
+            for (const auto& v : varies) studyOptions.axes.push_back(io::parseVary(v));
+            studyOptions.overrides = overrides;
+            if (!reference.empty()) studyOptions.reference = reference;
+            if (end > 0.0) studyOptions.endTime = end;
+            studyOptions.outDir = out;
+            const io::StudyResult result = io::runStudy(studyOptions);
+            std::cout << fmt::format("study in {}: study.csv, study.md{}\n", result.outDir.string(),
+                                     result.plotWritten ? ", study.png" : fmt::format(" (no plot: {})", result.plotMessage));
+            if (result.failedVariants > 0) std::cout << result.failedVariants << " variant(s) failed\n";
         } else if (*meshCmd) {
             meshOptions.outDir = out;
             meshOptions.overrides = overrides;
