@@ -470,9 +470,11 @@ ParticleParams readParticles(Section& section) {
     particles.friction = section.take<double>("friction");
     particles.rollingFriction = section.take<double>("rolling_friction");
     particles.rollingModel = section.take<std::string>("rolling_model");
+    particles.rollingDamping = section.take<double>("rolling_damping");
     particles.rotation = section.take<bool>("rotation");
     particles.characteristicVelocity = section.takeOptional<double>("characteristic_velocity").value_or(0.0);
     particles.seed = static_cast<unsigned>(section.take<long long>("seed"));
+    particles.neighbourSkin = section.take<double>("neighbour_skin");
     section.expectAllTaken();
     return particles;
 }
@@ -677,8 +679,9 @@ Values particleValues(const ParticleParams& particles) {
             {"youngs_modulus", particles.youngsModulus}, {"poisson_ratio", particles.poissonRatio},
             {"restitution", particles.restitution}, {"friction", particles.friction},
             {"rolling_friction", particles.rollingFriction}, {"rolling_model", particles.rollingModel},
-            {"rotation", particles.rotation}, {"characteristic_velocity", particles.characteristicVelocity},
-            {"seed", static_cast<long long>(particles.seed)}};
+            {"rolling_damping", particles.rollingDamping}, {"rotation", particles.rotation},
+            {"characteristic_velocity", particles.characteristicVelocity},
+            {"seed", static_cast<long long>(particles.seed)}, {"neighbour_skin", particles.neighbourSkin}};
 }
 
 Values coarseGrainingValues(const CoarseGrainingParams& coarse) {
@@ -784,6 +787,7 @@ CaseParams loadConfig(const std::filesystem::path& caseOrToml, const std::vector
 
     Section& caseSection = resolved.tables.at("case");
     const auto name = caseSection.takeOptional<std::string>("name");
+    params.gravity = caseSection.take<Vector3>("gravity");
     caseSection.expectAllTaken();
     params.name = name ? *name : fs::weakly_canonical(fs::absolute(params.caseDir), error).filename().string();
 
@@ -810,7 +814,7 @@ CaseParams loadConfig(const std::filesystem::path& caseOrToml, const std::vector
 std::string resolvedToml(const CaseParams& params) {
     std::ostringstream out;
     out << "# Resolved configuration of case '" << params.name << "': every key with the value in effect.\n";
-    writeTable(out, "[case]", "case", {{"name", params.name}});
+    writeTable(out, "[case]", "case", {{"name", params.name}, {"gravity", params.gravity}});
     writeTable(out, "[mesh]", "mesh", meshValues(params.mesh));
     for (const auto& boundary : params.boundaries)
         writeTable(out, "[boundary." + tomlKey(boundary.name) + "]", "boundary", boundaryValues(boundary));

@@ -92,7 +92,8 @@ std::vector<SectionSchema> buildSchema() {
 
     sections.push_back({"case", SectionKind::Table, false, "Case identity.",
         {key("name", VT::String, std::nullopt, textCheck(checkNonEmpty, "non-empty"), "",
-             "Case name used for the output folder; default: the case folder's name.")}, std::nullopt});
+             "Case name used for the output folder; default: the case folder's name."),
+         key("gravity", VT::Vector3, Vector3{0.0, 0.0, -9.81}, {}, "m/s2", "Gravitational acceleration.")}, std::nullopt});
 
     sections.push_back({"mesh", SectionKind::Table, true, "The gmsh mesh; its physical surface groups name the boundaries.",
         {required(key("file", VT::String, std::nullopt, textCheck(checkMeshFile, "*.geo or *.msh"), "",
@@ -147,11 +148,15 @@ std::vector<SectionSchema> buildSchema() {
          key("rolling_friction", VT::Float, 0.0, nonNegative(), "-", "Rolling friction C_fr; 0 = no rolling resistance."),
          key("rolling_model", VT::String, std::string("cdt"), oneOf({"cdt", "epsd"}), "",
              "Rolling resistance model (type A constant directional torque, type C elastic-plastic spring-dashpot)."),
+         key("rolling_damping", VT::Float, 0.3, range(atLeast(0.0), atMost(1.0)), "-",
+             "epsd: viscous damping ratio eta_r of the rolling spring."),
          key("rotation", VT::Boolean, true, {}, "", "Integrate angular velocities."),
          required(key("characteristic_velocity", VT::Float, std::nullopt, positive(), "m/s",
                       "linear_spring_dashpot: characteristic impact velocity V_c for k_n.", lsd)),
          key("seed", VT::Integer, 1LL, range(atLeast(0.0), atMost(std::numeric_limits<unsigned>::max())), "",
-             "Random seed of the insertion.")},
+             "Random seed of the insertion."),
+         key("neighbour_skin", VT::Float, 0.25, range(above(0.0), atMost(2.0)), "-",
+             "Verlet-list skin as a fraction of the parcel diameter.")},
         std::nullopt});
 
     sections.push_back({"coarse_graining", SectionKind::Table, false, "Coarse graining of [particles] into parcels.",

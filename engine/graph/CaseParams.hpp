@@ -58,9 +58,11 @@ struct ParticleParams {
     double friction = 0.3;          // sliding friction coefficient C_fs
     double rollingFriction = 0.0;   // C_fr; 0 = no rolling-resistance node
     std::string rollingModel = "cdt";
+    double rollingDamping = 0.3;    // EPSD viscous damping ratio η_r
     bool rotation = true;
     double characteristicVelocity = 0.0; // linear_spring_dashpot: V_c for k_n (PHYSICS.md §4) [m/s]
     unsigned seed = 1;
+    double neighbourSkin = 0.25;    // Verlet skin as a fraction of the parcel diameter
 
     friend bool operator==(const ParticleParams&, const ParticleParams&) = default;
 };
@@ -145,6 +147,7 @@ struct CaseParams {
     CouplingParams coupling;
     TimeParams time;
     OutputParams output;
+    Vector3 gravity{0.0, 0.0, -9.81};       // [m/s2]
 
     friend bool operator==(const CaseParams&, const CaseParams&) = default;
 };
