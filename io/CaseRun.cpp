@@ -68,7 +68,6 @@ bool crossed(double previous, double now, double interval) {
 // The run loop's own counters that a restart must continue with.
 struct OutputCounters {
     std::int32_t nextSnapshot = 0;
-    std::int32_t nextCheckpointSlot = 0;
 };
 
 } // namespace
@@ -109,6 +108,9 @@ RunResult runCase(const CaseParams& caseParams, const RunOptions& options) {
     }
     RunStatistics statistics(sampler.columns(), params.output.statisticsFrom, profile ? profile->z().size() : 0);
     OutputCounters counters;
+    // Not checkpointed: a restart writes its first checkpoint into the other file than the one it
+    // restarted from, so that good file survives a crash of the continuation.
+    int nextCheckpointSlot = options.restartFrom.filename() == checkpointPath({}, 0).filename() ? 1 : 0;
     namespace ck = graph::checkpoint;
     state.checkpointSections.push_back({"io.output",
         [&](std::ostream& out) { ck::write(out, counters); }, [&](std::istream& in) { counters = ck::read<OutputCounters>(in); }});
@@ -146,7 +148,7 @@ RunResult runCase(const CaseParams& caseParams, const RunOptions& options) {
     }
 
     auto checkpoint = [&]() {
-        const auto path = checkpointPath(result.outDir, counters.nextCheckpointSlot++);
+        const auto path = checkpointPath(result.outDir, nextCheckpointSlot++);
         writeCheckpoint(path, state, physics);
         result.lastCheckpoint = path;
         logger->info("checkpoint {} at step {} (t = {} s)", path.string(), state.step, state.time);

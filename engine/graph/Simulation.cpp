@@ -27,8 +27,10 @@ TimeStepping chooseTimeStepping(const CaseParams& params, std::optional<double> 
 namespace {
 // A section the config enables but no registered effect simulates would be silently ignored: refuse it.
 void requireEffectsFor(const CaseParams& params, const Scene& scene) {
+    // An effect of a family is named "family" or "family.something" (the DEM effect is "dem").
     auto any = [&](const std::string& prefix) {
-        for (const Effect* e : scene.effects) if (e->name.rfind(prefix, 0) == 0) return true;
+        const std::string family = prefix.substr(0, prefix.size() - 1);
+        for (const Effect* e : scene.effects) if (e->name == family || e->name.rfind(prefix, 0) == 0) return true;
         return false;
     };
     if (params.particles && !any("dem."))
