@@ -146,6 +146,7 @@ for column in errors:
     points = [(float(r["wall_time_s"]), float(r[column]), r["variant"]) for r in rows if r[column] != ""]
     if not points:
         continue
+    points.sort()
     ax.plot([p[0] for p in points], [p[1] for p in points], "o-", label=column)
 for r in rows:
     ax.annotate(r["variant"], (float(r["wall_time_s"]), 0.0), textcoords="offset points", xytext=(0, -14),
@@ -351,7 +352,10 @@ StudyResult runStudy(const StudyOptions& options, const VariantRunner& givenRunn
 
     // The plot.
     writeFileAtomically(result.outDir / "plot_study.py", kPlotScript);
-    const int plotted = spawnAndWait({"python3", (result.outDir / "plot_study.py").string(), (result.outDir / "study.csv").string(),
+    // Debian's interpreter first: python3-matplotlib is installed for it, not for a pyenv or venv python3
+    // that may come first in PATH.
+    const std::string python = std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+    const int plotted = spawnAndWait({python, (result.outDir / "plot_study.py").string(), (result.outDir / "study.csv").string(),
                                       (result.outDir / "study.png").string()},
                                      result.outDir / "plot.log", result.outDir / "plot.log.err", {"MPLBACKEND=Agg"});
     result.plotWritten = plotted == 0 && std::filesystem::exists(result.outDir / "study.png");

@@ -8,7 +8,8 @@
 //     voidage-profile L2 difference sqrt(sum_k (eps_k - eps_ref,k)^2 / n) over the reference's slices
 //     (the variant's profile interpolated linearly onto them). A relative error uses |x - x_ref| / |x_ref|,
 //     or |x - x_ref| where the reference value is 0.
-//   study.png — each error against wall time (matplotlib, python3 with MPLBACKEND=Agg); if python3 or
+//   study.png — each error against wall time (matplotlib under /usr/bin/python3, else python3 from PATH,
+//     with MPLBACKEND=Agg; the script is kept as plot_study.py); if python3 or
 //     matplotlib is missing the study still writes the tables and study.md says why there is no plot.
 // A variant that fails (bad input, instability, crash, signal) is a row with its exit status and the last
 // line of its error output; the study goes on. Each variant's output folder is DIR/<variant>, its
