@@ -452,6 +452,16 @@ GasParams readGas(Section& section) {
     gas.dt = section.take<double>("dt");
     gas.turbulence = section.take<std::string>("turbulence");
     gas.momentumModel = section.take<std::string>("momentum_model");
+    gas.gravity = section.take<Vector3>("gravity");
+    gas.voidage = section.take<double>("voidage");
+    gas.convection = section.take<std::string>("convection");
+    gas.timeScheme = section.take<std::string>("time_scheme");
+    gas.correctors = static_cast<int>(section.take<long long>("correctors"));
+    gas.outerCorrectors = static_cast<int>(section.take<long long>("outer_correctors"));
+    gas.nonOrthogonalCorrectors = static_cast<int>(section.take<long long>("non_orthogonal_correctors"));
+    gas.velocityRelaxation = section.take<double>("velocity_relaxation");
+    gas.pressureRelaxation = section.take<double>("pressure_relaxation");
+    gas.pressureTolerance = section.take<double>("pressure_tolerance");
     section.expectAllTaken();
     return gas;
 }
@@ -665,7 +675,12 @@ Values boundaryValues(const BoundaryParams& boundary) {
 
 Values gasValues(const GasParams& gas) {
     return {{"density", gas.density}, {"viscosity", gas.viscosity}, {"dt", gas.dt}, {"turbulence", gas.turbulence},
-            {"momentum_model", gas.momentumModel}};
+            {"momentum_model", gas.momentumModel}, {"gravity", gas.gravity}, {"voidage", gas.voidage},
+            {"convection", gas.convection}, {"time_scheme", gas.timeScheme}, {"correctors", static_cast<long long>(gas.correctors)},
+            {"outer_correctors", static_cast<long long>(gas.outerCorrectors)},
+            {"non_orthogonal_correctors", static_cast<long long>(gas.nonOrthogonalCorrectors)},
+            {"velocity_relaxation", gas.velocityRelaxation}, {"pressure_relaxation", gas.pressureRelaxation},
+            {"pressure_tolerance", gas.pressureTolerance}};
 }
 
 Values particleValues(const ParticleParams& particles) {

@@ -107,6 +107,16 @@ viscosity = 1.855e-5
 dt = 5e-5
 turbulence = "laminar"
 momentum_model = "B"
+gravity = [0.0, -9.81, 0.0]
+voidage = 0.9
+convection = "upwind"
+time_scheme = "bdf2"
+correctors = 3
+outer_correctors = 2
+non_orthogonal_correctors = 0
+velocity_relaxation = 0.7
+pressure_relaxation = 0.3
+pressure_tolerance = 1e-8
 
 [particles]
 density = 2523
@@ -219,6 +229,16 @@ TEST(Config, FullConfigReadsEveryValue) {
     ASSERT_TRUE(params.gas && params.particles);
     EXPECT_DOUBLE_EQ(params.gas->viscosity, 1.855e-5);
     EXPECT_EQ(params.gas->momentumModel, "B");
+    EXPECT_EQ(params.gas->gravity, (Vector3{0.0, -9.81, 0.0}));
+    EXPECT_DOUBLE_EQ(params.gas->voidage, 0.9);
+    EXPECT_EQ(params.gas->convection, "upwind");
+    EXPECT_EQ(params.gas->timeScheme, "bdf2");
+    EXPECT_EQ(params.gas->correctors, 3);
+    EXPECT_EQ(params.gas->outerCorrectors, 2);
+    EXPECT_EQ(params.gas->nonOrthogonalCorrectors, 0);
+    EXPECT_DOUBLE_EQ(params.gas->velocityRelaxation, 0.7);
+    EXPECT_DOUBLE_EQ(params.gas->pressureRelaxation, 0.3);
+    EXPECT_DOUBLE_EQ(params.gas->pressureTolerance, 1e-8);
     EXPECT_DOUBLE_EQ(params.particles->density, 2523.0);
     EXPECT_EQ(params.particles->count, 1108700);
     EXPECT_DOUBLE_EQ(params.particles->restitution, 0.97);

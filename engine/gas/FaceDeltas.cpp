@@ -1,0 +1,32 @@
+#include "engine/gas/FaceDeltas.hpp"
+
+#include "engine/gas/DeterministicSum.hpp"
+
+namespace cgdem::gas {
+
+FaceDeltas FaceDeltas::fromMesh(const mesh::Mesh& mesh) {
+    FaceDeltas deltas;
+    const mesh::Index nFaces = mesh.nFaces();
+    deltas.delta.resize(nFaces);
+    deltas.orthogonal.resize(nFaces);
+    deltas.correction.resize(nFaces);
+    parallelFor(nFaces, [&](std::int64_t f) {
+        const Vec3 d = mesh.isInternal(static_cast<mesh::Index>(f))
+                           ? Vec3(mesh.cellCentres[mesh.neighbour[f]] - mesh.cellCentres[mesh.owner[f]])
+                           : Vec3(mesh.faceCentres[f] - mesh.cellCentres[mesh.owner[f]]);
+        const Vec3& area = mesh.faceAreas[f];
+        // d . S > 0 on any valid mesh (checked by the mesh quality report); the floor keeps a degenerate
+        // face from dividing by zero.
+        const double dDotS = std::max(d.dot(area), 1e-12 * d.norm() * area.norm());
+        deltas.delta[f] = d;
+        deltas.orthogonal[f] = area.squaredNorm() / dDotS;
+        deltas.correction[f] = area - deltas.orthogonal[f] * d;
+    });
+    return deltas;
+}
+
+std::size_t FaceDeltas::memoryBytes() const {
+    return delta.size() * sizeof(Vec3) + orthogonal.size() * sizeof(double) + correction.size() * sizeof(Vec3);
+}
+
+} // namespace cgdem::gas

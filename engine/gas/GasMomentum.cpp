@@ -1,0 +1,117 @@
+// Momentum equation of the gas (Model A, PHYSICS.md §1), one matrix shared by the three components:
+//   rho (c0 eps u - c1 eps^n u^n + c2 eps^{n-1} u^{n-1}) V / dt + sum_f rho F_f u_f
+//     - sum_f eps_f mu (grad u)_f . S_f + K V u = S V [- (1 - eps) rho g V, Model B] - pc V grad p_rgh
+// Convection is implicit upwind plus the deferred limited correction; diffusion implicit on the
+// orthogonal part plus the deferred non-orthogonal part; the pressure gradient is added at solve time.
+#include <algorithm>
+#include <cmath>
+
+#include "engine/gas/BiCgStab.hpp"
+#include "engine/gas/ConvectionScheme.hpp"
+#include "engine/gas/DeterministicSum.hpp"
+#include "engine/gas/GasSolver.hpp"
+
+namespace cgdem::gas {
+
+void GasSolver::computeVelocityGradients() {
+    const mesh::Mesh& m = *mesh_;
+    std::vector<double> boundaryValues(m.nBoundaryFaces());
+    for (int i = 0; i < 3; ++i) {
+        for (mesh::Index b = 0; b < m.nBoundaryFaces(); ++b) boundaryValues[b] = state_.boundaryVelocity(b, i);
+        velocityGradient_.compute(state_.velocity.col(i).data(), boundaryValues.data(), velocityGradients_[i]);
+    }
+}
+
+void GasSolver::assembleMomentum(double dt, const TimeWeights& weights) {
+    const mesh::Mesh& m = *mesh_;
+    const double rho = settings_.density, mu = settings_.viscosity;
+    computeVelocityGradients();
+    const mesh::Index nInternal = m.nInternalFaces;
+    std::vector<double> ownerRow(nInternal), neighbourRow(nInternal);
+    VectorField faceExplicit(nInternal, 3);   // deferred flux out of the owner, per component [N]
+    const VectorField& u = state_.velocity;
+    parallelFor(nInternal, [&](std::int64_t f) {
+        const mesh::Index owner = m.owner[f], neighbour = m.neighbour[f];
+        const double massFlux = rho * state_.flux[f];
+        const double diffusion = state_.faceVoidage[f] * mu * deltas_.orthogonal[f];
+        ownerRow[f] = -diffusion - std::max(-massFlux, 0.0);
+        neighbourRow[f] = -diffusion - std::max(massFlux, 0.0);
+        const double w = m.faceWeights[f];
+        const bool fromOwner = massFlux >= 0.0;
+        const mesh::Index upwind = fromOwner ? owner : neighbour, downwind = fromOwner ? neighbour : owner;
+        const Vec3 d = fromOwner ? deltas_.delta[f] : Vec3(-deltas_.delta[f]);
+        const double linearShare = fromOwner ? 1.0 - w : w;
+        for (int i = 0; i < 3; ++i) {
+            const Vec3 gradUpwind = velocityGradients_[i].row(upwind).transpose();
+            const double increment = limitedIncrement(settings_.convection, u(upwind, i), u(downwind, i),
+                                                      gradUpwind.dot(d), linearShare);
+            const Vec3 gradFace = w * velocityGradients_[i].row(owner).transpose() +
+                                  (1.0 - w) * velocityGradients_[i].row(neighbour).transpose();
+            faceExplicit(f, i) = massFlux * increment - state_.faceVoidage[f] * mu * deltas_.correction[f].dot(gradFace);
+        }
+    });
+    momentum_.setOffDiagonal(ownerRow, neighbourRow);
+
+    const bool modelB = settings_.model == MomentumModel::B;
+    const double alpha = settings_.velocityRelaxation;
+    parallelFor(m.nCells(), [&](std::int64_t c) {
+        const double volume = m.cellVolumes[c];
+        double diagonal = rho * weights.current * state_.voidage[c] * volume / dt + state_.exchangeCoefficient[c] * volume;
+        Vec3 source = rho * volume / dt *
+                          (weights.old * state_.voidageOld[c] * state_.velocityOld.row(c).transpose() -
+                           weights.oldOld * state_.voidageOldOld[c] * state_.velocityOldOld.row(c).transpose()) +
+                      volume * state_.exchangeSource.row(c).transpose();
+        if (modelB) source += (state_.voidage[c] - 1.0) * rho * volume * settings_.gravity;
+        for (mesh::Index k = m.cellFaceOffsets[c]; k < m.cellFaceOffsets[c + 1]; ++k) {
+            const mesh::Index f = m.cellFaces[k];
+            if (m.isInternal(f)) {
+                const bool owns = m.owner[f] == c;
+                // The conservative form: the diagonal collects the outflow and diffusion of each face.
+                diagonal -= owns ? neighbourRow[f] : ownerRow[f];
+                const Vec3 deferred = faceExplicit.row(f).transpose();
+                source += owns ? Vec3(-deferred) : deferred;
+                continue;
+            }
+            const mesh::Index b = f - m.nInternalFaces;
+            const double massFlux = rho * state_.flux[f];
+            const Vec3 boundaryValue = state_.boundaryVelocity.row(b).transpose();
+            if (!velocityBoundaryFaces_[b]) {   // pressure outlet: zero gradient, inflow takes the face value
+                if (massFlux >= 0.0) diagonal += massFlux;
+                else source -= massFlux * boundaryValue;
+                continue;
+            }
+            const double diffusion = state_.faceVoidage[f] * mu * deltas_.orthogonal[f];
+            diagonal += diffusion;
+            source += (diffusion - massFlux) * boundaryValue;
+            for (int i = 0; i < 3; ++i)
+                source[i] += state_.faceVoidage[f] * mu * deltas_.correction[f].dot(velocityGradients_[i].row(c).transpose());
+        }
+        if (alpha < 1.0) {
+            source += (1.0 - alpha) / alpha * diagonal * u.row(c).transpose();
+            diagonal /= alpha;
+        }
+        momentum_.diagonal[c] = diagonal;
+        momentumSource_.row(c) = source.transpose();
+    });
+}
+
+void GasSolver::solveMomentum(GasStepReport& report) {
+    const mesh::Mesh& m = *mesh_;
+    pressureGradient_.compute(state_.pressure.data(), boundaryPressure_.data(), pressureGradientValues_);
+    const JacobiPreconditioner preconditioner(momentum_);
+    ScalarField rhs(m.nCells()), x(m.nCells());
+    for (int i = 0; i < 3; ++i) {
+        parallelFor(m.nCells(), [&](std::int64_t c) {
+            rhs[c] = momentumSource_(c, i) - pressureCoefficient_[c] * m.cellVolumes[c] * pressureGradientValues_(c, i);
+        });
+        x = state_.velocity.col(i);
+        const SolveResult result = solveBiCgStab(momentum_, rhs, x, preconditioner, settings_.momentumSolver);
+        state_.velocity.col(i) = x;
+        report.momentumIterations += result.iterations;
+        report.converged = report.converged && result.converged;
+        if (i == 0 && report.momentumResidual == 0.0) report.momentumResidual = result.initialResidual;
+    }
+    updateBoundaryConditions();
+}
+
+} // namespace cgdem::gas

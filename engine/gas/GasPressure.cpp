@@ -1,0 +1,173 @@
+// PISO pressure correction (Issa 1986, J. Comput. Phys. 62, 40) for the volume-averaged equations.
+// With a_P the momentum diagonal and H the off-diagonal and source terms, u = HbyA - pc rA grad p with
+// HbyA = H / a_P, rA = V / a_P and pc = eps (Model A) or 1. The face flux is interpolated Rhie-Chow style,
+//   F_f = eps_f [HbyA_f . S_f + ddtCorr_f] - eps_f (pc rA)_f (grad p)_f . S_f,
+// where (grad p)_f . S_f is the compact two-point difference plus the deferred non-orthogonal part, and
+// continuity sum_f F_f = -V d(eps)/dt gives the pressure equation. ddtCorr replaces the interpolated old
+// velocity in HbyA_f by the old face flux (OpenFOAM fvcDdtPhiCorr), so that the converged flux does not
+// depend on the time step and no checkerboard grows at small dt.
+#include <algorithm>
+#include <cmath>
+
+#include "engine/gas/ConjugateGradient.hpp"
+#include "engine/gas/DeterministicSum.hpp"
+#include "engine/gas/GasSolver.hpp"
+
+namespace cgdem::gas {
+
+void GasSolver::correctPressure(double dt, const TimeWeights& weights, GasStepReport& report) {
+    const mesh::Mesh& m = *mesh_;
+    const mesh::Index nCells = m.nCells(), nInternal = m.nInternalFaces, nBoundary = m.nBoundaryFaces();
+    const double rho = settings_.density;
+
+    // HbyA and rA from the current velocity.
+    VectorField hByA(nCells, 3);
+    ScalarField offDiagonalProduct(nCells), component(nCells);
+    for (int i = 0; i < 3; ++i) {
+        component = state_.velocity.col(i);
+        momentum_.multiplyOffDiagonal(component.data(), offDiagonalProduct.data());
+        parallelFor(nCells, [&](std::int64_t c) {
+            hByA(c, i) = (momentumSource_(c, i) - offDiagonalProduct[c]) / momentum_.diagonal[c];
+        });
+    }
+    ScalarField rA(nCells), diffusivity(nCells);
+    parallelFor(nCells, [&](std::int64_t c) {
+        rA[c] = m.cellVolumes[c] / momentum_.diagonal[c];
+        diffusivity[c] = pressureCoefficient_[c] * rA[c];
+    });
+
+    // Predicted fluxes F* and face coefficients of the pressure Laplacian. The face momentum balance is
+    // a_f u_f = h_f - pc_f grad p_f with a = a_P / V and h = H / V interpolated separately (not their
+    // quotient HbyA): a uniform flow through a jump of K (porous zone edge) then stays uniform, where
+    // interpolating HbyA would push a spurious flux through the interface.
+    ScalarField perVolumeDiagonal(nCells);
+    parallelFor(nCells, [&](std::int64_t c) { perVolumeDiagonal[c] = momentum_.diagonal[c] / m.cellVolumes[c]; });
+    const bool modelA = settings_.model == MomentumModel::A;
+    std::vector<double> predicted(m.nFaces()), faceDiffusivity(m.nFaces(), 0.0), coefficient(nInternal);
+    parallelFor(nInternal, [&](std::int64_t f) {
+        const mesh::Index owner = m.owner[f], neighbour = m.neighbour[f];
+        const double w = m.faceWeights[f];
+        const Vec3 area = m.faceAreas[f];
+        const double eps = state_.faceVoidage[f];
+        const double aFace = w * perVolumeDiagonal[owner] + (1.0 - w) * perVolumeDiagonal[neighbour];
+        const Vec3 hFace = w * perVolumeDiagonal[owner] * hByA.row(owner).transpose() +
+                           (1.0 - w) * perVolumeDiagonal[neighbour] * hByA.row(neighbour).transpose();
+        const auto oldFace = [&](const VectorField& velocity, const ScalarField& voidage) {
+            return (w * voidage[owner] * velocity.row(owner) + (1.0 - w) * voidage[neighbour] * velocity.row(neighbour))
+                .dot(area.transpose());
+        };
+        const double ddtCorrection =
+            rho / (dt * aFace) *
+            (weights.old * (state_.fluxOld[f] - oldFace(state_.velocityOld, state_.voidageOld)) -
+             weights.oldOld * (state_.fluxOldOld[f] - oldFace(state_.velocityOldOld, state_.voidageOldOld)));
+        predicted[f] = eps * (hFace.dot(area) / aFace + ddtCorrection);
+        faceDiffusivity[f] = eps * (modelA ? eps : 1.0) / aFace;
+        coefficient[f] = faceDiffusivity[f] * deltas_.orthogonal[f];
+    });
+    parallelFor(nBoundary, [&](std::int64_t b) {
+        const mesh::Index f = nInternal + static_cast<mesh::Index>(b);
+        if (pressureBoundaryFaces_[b]) {
+            const mesh::Index owner = m.owner[f];
+            predicted[f] = state_.faceVoidage[f] * hByA.row(owner).dot(m.faceAreas[f].transpose());
+            faceDiffusivity[f] = state_.faceVoidage[f] * (modelA ? state_.faceVoidage[f] : 1.0) * rA[owner];
+        } else {
+            predicted[f] = state_.flux[f];   // fixed by the velocity condition
+        }
+    });
+
+    const auto updateFluxBoundaryPressure = [&] {
+        parallelFor(nBoundary, [&](std::int64_t b) {
+            if (pressureBoundaryFaces_[b]) return;
+            const mesh::Index f = nInternal + static_cast<mesh::Index>(b);
+            const mesh::Index owner = m.owner[f];
+            const double eps = state_.faceVoidage[f];
+            const double boundaryDiffusivity = eps * (modelA ? eps : 1.0) * rA[owner];
+            // F_b = eps_b HbyA_P . S - D_b [orth (p_b - p_P) + k . grad p_P], with the lagged gradient.
+            const double normalGradientTimesArea =
+                (eps * hByA.row(owner).dot(m.faceAreas[f].transpose()) - state_.flux[f]) / boundaryDiffusivity -
+                deltas_.correction[f].dot(pressureGradientValues_.row(owner).transpose());
+            boundaryPressure_[b] = state_.pressure[owner] + normalGradientTimesArea / deltas_.orthogonal[f];
+        });
+    };
+
+    // The matrix: M p = rhs with M the negative Laplacian (symmetric positive semi-definite).
+    std::vector<double> offDiagonal(nInternal);
+    parallelFor(nInternal, [&](std::int64_t f) { offDiagonal[f] = -coefficient[f]; });
+    pressureEquation_.setOffDiagonal(offDiagonal, offDiagonal);
+    parallelFor(nCells, [&](std::int64_t c) {
+        double diagonal = 0.0;
+        for (mesh::Index k = m.cellFaceOffsets[c]; k < m.cellFaceOffsets[c + 1]; ++k) {
+            const mesh::Index f = m.cellFaces[k];
+            if (m.isInternal(f)) diagonal += coefficient[f];
+            else if (pressureBoundaryFaces_[f - nInternal]) diagonal += faceDiffusivity[f] * deltas_.orthogonal[f];
+        }
+        pressureEquation_.diagonal[c] = diagonal;
+    });
+    // Without a pressure outlet the level of p is free: fix it at cell 0 (the right-hand side is
+    // consistent because the boundary fluxes are fixed and balance d(eps)/dt).
+    if (!boundary_.hasPressureOutlet()) pressureEquation_.diagonal[0] *= 2.0;
+
+    const JacobiPreconditioner preconditioner(pressureEquation_);
+    ScalarField rhs(nCells);
+    const ScalarField previousPressure = state_.pressure;
+    for (int nonOrthogonal = 0; nonOrthogonal <= settings_.nonOrthogonalCorrectors; ++nonOrthogonal) {
+        updateFluxBoundaryPressure();
+        pressureGradient_.compute(state_.pressure.data(), boundaryPressure_.data(), pressureGradientValues_);
+        parallelFor(nCells, [&](std::int64_t c) {
+            double sum = -m.cellVolumes[c] *
+                         (weights.current * state_.voidage[c] - weights.old * state_.voidageOld[c] +
+                          weights.oldOld * state_.voidageOldOld[c]) / dt;
+            for (mesh::Index k = m.cellFaceOffsets[c]; k < m.cellFaceOffsets[c + 1]; ++k) {
+                const mesh::Index f = m.cellFaces[k];
+                if (m.isInternal(f)) {
+                    const double sign = m.owner[f] == c ? 1.0 : -1.0;
+                    const double w = m.faceWeights[f];
+                    const Vec3 gradFace = w * pressureGradientValues_.row(m.owner[f]).transpose() +
+                                          (1.0 - w) * pressureGradientValues_.row(m.neighbour[f]).transpose();
+                    sum += sign * (-predicted[f] + faceDiffusivity[f] * deltas_.correction[f].dot(gradFace));
+                } else {
+                    sum -= predicted[f];
+                    const mesh::Index b = f - nInternal;
+                    if (pressureBoundaryFaces_[b])
+                        sum += faceDiffusivity[f] * (deltas_.orthogonal[f] * boundaryPressure_[b] +
+                                                     deltas_.correction[f].dot(pressureGradientValues_.row(c).transpose()));
+                }
+            }
+            rhs[c] = sum;
+        });
+        const SolveResult result = solveConjugateGradient(pressureEquation_, rhs, state_.pressure, preconditioner,
+                                                          settings_.pressureSolver);
+        report.pressureIterations += result.iterations;
+        ++report.pressureSolves;
+        report.pressureResidual = result.initialResidual;
+        report.pressureFinalResidual = result.finalResidual;
+        report.converged = report.converged && result.converged;
+        if (nonOrthogonal < settings_.nonOrthogonalCorrectors) continue;
+        // Conservative fluxes with exactly the gradient the right-hand side used.
+        parallelFor(m.nFaces(), [&](std::int64_t f) {
+            const mesh::Index owner = m.owner[f];
+            if (m.isInternal(static_cast<mesh::Index>(f))) {
+                const double w = m.faceWeights[f];
+                const Vec3 gradFace = w * pressureGradientValues_.row(owner).transpose() +
+                                      (1.0 - w) * pressureGradientValues_.row(m.neighbour[f]).transpose();
+                state_.flux[f] = predicted[f] - coefficient[f] * (state_.pressure[m.neighbour[f]] - state_.pressure[owner]) -
+                                 faceDiffusivity[f] * deltas_.correction[f].dot(gradFace);
+            } else if (pressureBoundaryFaces_[f - nInternal]) {
+                const mesh::Index b = f - nInternal;
+                state_.flux[f] = predicted[f] -
+                                 faceDiffusivity[f] * (deltas_.orthogonal[f] * (boundaryPressure_[b] - state_.pressure[owner]) +
+                                                       deltas_.correction[f].dot(pressureGradientValues_.row(owner).transpose()));
+            }
+        });
+    }
+    if (settings_.pressureRelaxation < 1.0)
+        state_.pressure = previousPressure + settings_.pressureRelaxation * (state_.pressure - previousPressure);
+    updateFluxBoundaryPressure();
+    pressureGradient_.compute(state_.pressure.data(), boundaryPressure_.data(), pressureGradientValues_);
+    parallelFor(nCells, [&](std::int64_t c) {
+        state_.velocity.row(c) = hByA.row(c) - diffusivity[c] * pressureGradientValues_.row(c);
+    });
+    updateBoundaryConditions();
+}
+
+} // namespace cgdem::gas

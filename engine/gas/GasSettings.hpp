@@ -1,0 +1,40 @@
+#pragma once
+// Physical and numerical settings of the gas solver, filled from the case's [gas] section (or directly by
+// tests). Every choice is an enum; defaults are the PISO set-up of PHYSICS.md §1.
+#include <string>
+
+#include "engine/gas/CellFields.hpp"
+#include "engine/gas/LinearSolve.hpp"
+#include "engine/graph/CaseParams.hpp"
+
+namespace cgdem::gas {
+
+// Model A: -eps grad p in the gas (Zhou et al. 2010 set II); Model B: -grad p (PHYSICS.md §1).
+enum class MomentumModel { A, B };
+// Face value of the convected velocity: first-order upwind, or the TVD van Leer limiter on the
+// unstructured NVD form of Jasak (1996), second order where the field is smooth.
+enum class ConvectionScheme { Upwind, VanLeer };
+// Implicit Euler or second-order backward differences (BDF2; the first step is Euler).
+enum class TimeScheme { Euler, Bdf2 };
+
+struct GasSettings {
+    double density = 1.184;           // [kg/m3]
+    double viscosity = 1.855e-5;      // [Pa s]
+    Vec3 gravity = Vec3(0.0, 0.0, -9.81);   // [m/s2]
+    MomentumModel model = MomentumModel::A;
+    ConvectionScheme convection = ConvectionScheme::VanLeer;
+    TimeScheme timeScheme = TimeScheme::Euler;
+    int correctors = 2;                // PISO pressure correctors per outer iteration
+    int outerCorrectors = 1;           // > 1 with relaxation < 1: SIMPLE / PIMPLE outer iterations
+    int nonOrthogonalCorrectors = 1;   // extra pressure solves for the deferred non-orthogonal part
+    double velocityRelaxation = 1.0;   // implicit under-relaxation of the momentum equation (Patankar)
+    double pressureRelaxation = 1.0;
+    bool momentumPredictor = true;
+    SolverControl pressureSolver{1e-10, 5000};
+    SolverControl momentumSolver{1e-9, 500};
+
+    // From the case's [gas] section; throws InputError for choices this solver does not provide.
+    static GasSettings fromParams(const GasParams& params, const std::string& configName);
+};
+
+} // namespace cgdem::gas

@@ -1,0 +1,207 @@
+#include "engine/gas/GasSolver.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "engine/gas/DeterministicSum.hpp"
+
+namespace cgdem::gas {
+
+namespace {
+std::vector<char> boundaryMask(const mesh::Mesh& mesh, const GasBoundary& boundary, bool pressure) {
+    std::vector<char> mask(mesh.nBoundaryFaces(), 0);
+    for (mesh::Index b = 0; b < mesh.nBoundaryFaces(); ++b) {
+        const bool outlet = boundary.of(mesh, mesh.nInternalFaces + b).kind == BoundaryKind::PressureOutlet;
+        mask[b] = pressure ? outlet : !outlet;
+    }
+    return mask;
+}
+} // namespace
+
+GasSolver::GasSolver(std::shared_ptr<const mesh::Mesh> mesh, GasSettings settings, GasBoundary boundary)
+    : mesh_(std::move(mesh)), settings_(std::move(settings)), boundary_(std::move(boundary)),
+      deltas_(FaceDeltas::fromMesh(*mesh_)), pattern_(MatrixPattern::fromMesh(*mesh_)),
+      velocityBoundaryFaces_(boundaryMask(*mesh_, boundary_, false)),
+      pressureBoundaryFaces_(boundaryMask(*mesh_, boundary_, true)),
+      velocityGradient_(*mesh_, deltas_, velocityBoundaryFaces_),
+      pressureGradient_(*mesh_, deltas_, std::vector<char>(mesh_->nBoundaryFaces(), 1)),
+      voidageGradient_(*mesh_, deltas_, std::vector<char>(mesh_->nBoundaryFaces(), 0)),
+      boundaryPressure_(mesh_->nBoundaryFaces(), 0.0),
+      state_(mesh_->nCells(), mesh_->nFaces(), mesh_->nBoundaryFaces()), momentum_(pattern_),
+      pressureEquation_(pattern_), momentumSource_(VectorField::Zero(mesh_->nCells(), 3)),
+      pressureCoefficient_(ScalarField::Ones(mesh_->nCells())) {
+    const mesh::Mesh& m = *mesh_;
+    pressureGradientValues_ = VectorField::Zero(m.nCells(), 3);
+    for (mesh::Index b = 0; b < m.nBoundaryFaces(); ++b) {
+        const mesh::Index f = m.nInternalFaces + b;
+        const PatchCondition& condition = boundary_.of(m, f);
+        if (condition.kind == BoundaryKind::PressureOutlet)
+            boundaryPressure_[b] = condition.pressure - settings_.density * settings_.gravity.dot(m.faceCentres[f]);
+    }
+    updateFaceVoidage();
+    updateBoundaryConditions();
+    initialisePressure();
+}
+
+void GasSolver::initialisePressure() {
+    double sum = 0.0;
+    long count = 0;
+    for (mesh::Index b = 0; b < mesh_->nBoundaryFaces(); ++b)
+        if (pressureBoundaryFaces_[b]) { sum += boundaryPressure_[b]; ++count; }
+    state_.pressure.setConstant(count > 0 ? sum / count : 0.0);
+    for (mesh::Index b = 0; b < mesh_->nBoundaryFaces(); ++b)
+        if (!pressureBoundaryFaces_[b]) boundaryPressure_[b] = state_.pressure[mesh_->owner[mesh_->nInternalFaces + b]];
+}
+
+void GasSolver::prescribeVoidage(const std::function<double(const Vec3&)>& voidage) {
+    const mesh::Mesh& m = *mesh_;
+    parallelFor(m.nCells(), [&](std::int64_t c) { state_.voidage[c] = voidage(m.cellCentres[c]); });
+    parallelFor(m.nFaces(), [&](std::int64_t f) { state_.faceVoidage[f] = voidage(m.faceCentres[f]); });
+    state_.voidageOld = state_.voidage;
+    state_.voidageOldOld = state_.voidage;
+    state_.faceVoidageGiven = true;
+    updateBoundaryConditions();
+}
+
+void GasSolver::setVelocity(const std::function<Vec3(const Vec3&)>& velocity) {
+    const mesh::Mesh& m = *mesh_;
+    parallelFor(m.nCells(), [&](std::int64_t c) { state_.velocity.row(c) = velocity(m.cellCentres[c]).transpose(); });
+    parallelFor(m.nInternalFaces, [&](std::int64_t f) {
+        state_.flux[f] = state_.faceVoidage[f] * velocity(m.faceCentres[f]).dot(m.faceAreas[f]);
+    });
+    updateBoundaryConditions();
+    for (mesh::Index b = 0; b < m.nBoundaryFaces(); ++b) {
+        const mesh::Index f = m.nInternalFaces + b;
+        if (boundary_.of(m, f).kind == BoundaryKind::PressureOutlet)
+            state_.flux[f] = state_.faceVoidage[f] * velocity(m.faceCentres[f]).dot(m.faceAreas[f]);
+    }
+    state_.velocityOld = state_.velocity;
+    state_.velocityOldOld = state_.velocity;
+    state_.fluxOld = state_.flux;
+    state_.fluxOldOld = state_.flux;
+}
+
+void GasSolver::updateFaceVoidage() {
+    if (state_.faceVoidageGiven) return;
+    const mesh::Mesh& m = *mesh_;
+    VectorField gradient;
+    voidageGradient_.compute(state_.voidage.data(), nullptr, gradient);
+    parallelFor(m.nFaces(), [&](std::int64_t f) {
+        const mesh::Index owner = m.owner[f];
+        if (m.isInternal(static_cast<mesh::Index>(f))) {
+            const double w = m.faceWeights[f];
+            state_.faceVoidage[f] = w * state_.voidage[owner] + (1.0 - w) * state_.voidage[m.neighbour[f]];
+        } else {
+            // Second-order extrapolation to the boundary, kept inside (0, 1] for a noisy coupled field.
+            const double extrapolated = state_.voidage[owner] + gradient.row(owner).dot(deltas_.delta[f]);
+            state_.faceVoidage[f] = std::clamp(extrapolated, 0.5 * state_.voidage[owner], 1.0);
+        }
+    });
+}
+
+void GasSolver::updateBoundaryConditions() {
+    const mesh::Mesh& m = *mesh_;
+    parallelFor(m.nBoundaryFaces(), [&](std::int64_t b) {
+        const mesh::Index f = m.nInternalFaces + static_cast<mesh::Index>(b);
+        const PatchCondition& condition = boundary_.of(m, f);
+        const Vec3& area = m.faceAreas[f];
+        const Vec3 normal = area.normalized();
+        const double eps = state_.faceVoidage[f];
+        const Vec3 cell = state_.velocity.row(m.owner[f]).transpose();
+        Vec3 value = Vec3::Zero();
+        switch (condition.kind) {
+        case BoundaryKind::VelocityInlet:
+        case BoundaryKind::MassFlowInlet:
+            if (condition.velocityProfile) {
+                value = condition.velocityProfile(m.faceCentres[f]);
+                state_.flux[f] = eps * value.dot(area);
+            } else if (condition.normalInflow) {
+                value = -condition.normalSuperficialSpeed / eps * normal;
+                state_.flux[f] = -condition.normalSuperficialSpeed * area.norm();
+            } else {
+                value = condition.superficialVelocity / eps;
+                state_.flux[f] = condition.superficialVelocity.dot(area);
+            }
+            break;
+        case BoundaryKind::Wall:
+            state_.flux[f] = 0.0;
+            break;
+        case BoundaryKind::SlipWall:
+            value = cell - cell.dot(normal) * normal;
+            state_.flux[f] = 0.0;
+            break;
+        case BoundaryKind::PressureOutlet:
+            value = state_.flux[f] >= 0.0 ? cell : Vec3(cell.dot(normal) * normal);
+            break;
+        }
+        state_.boundaryVelocity.row(b) = value.transpose();
+    });
+}
+
+GasSolver::TimeWeights GasSolver::timeWeights() const {
+    if (settings_.timeScheme == TimeScheme::Bdf2 && state_.steps >= 1) return {1.5, 2.0, 0.5};
+    return {1.0, 1.0, 0.0};
+}
+
+GasStepReport GasSolver::advance(double dt) {
+    GasStepReport report;
+    state_.velocityOldOld = state_.velocityOld;
+    state_.velocityOld = state_.velocity;
+    state_.fluxOldOld = state_.fluxOld;
+    state_.fluxOld = state_.flux;
+    const TimeWeights weights = timeWeights();
+    updateFaceVoidage();
+    if (settings_.model == MomentumModel::A) pressureCoefficient_ = state_.voidage;
+    else pressureCoefficient_.setOnes();
+    updateBoundaryConditions();
+    for (int outer = 0; outer < settings_.outerCorrectors; ++outer) {
+        assembleMomentum(dt, weights);
+        if (settings_.momentumPredictor) solveMomentum(report);
+        for (int corrector = 0; corrector < settings_.correctors; ++corrector) correctPressure(dt, weights, report);
+    }
+    imbalance_ = computeImbalance(dt, weights);
+    const ScalarField& imbalance = imbalance_;
+    const mesh::Mesh& m = *mesh_;
+    double scale = deterministicSum(m.nBoundaryFaces(), [&](std::int64_t b) { return std::abs(state_.flux[m.nInternalFaces + b]); });
+    if (scale == 0.0) scale = deterministicSum(m.nInternalFaces, [&](std::int64_t f) { return std::abs(state_.flux[f]); });
+    if (scale == 0.0) scale = 1.0;
+    report.continuityGlobal = std::abs(deterministicSum(m.nCells(), [&](std::int64_t c) { return imbalance[c]; })) / scale;
+    report.continuityLocal = deterministicSum(m.nCells(), [&](std::int64_t c) { return std::abs(imbalance[c]); }) / scale;
+    state_.voidageOldOld = state_.voidageOld;
+    state_.voidageOld = state_.voidage;
+    ++state_.steps;
+    return report;
+}
+
+ScalarField GasSolver::computeImbalance(double dt, const TimeWeights& w) const {
+    const mesh::Mesh& m = *mesh_;
+    ScalarField imbalance(m.nCells());
+    parallelFor(m.nCells(), [&](std::int64_t c) {
+        double sum = m.cellVolumes[c] *
+                     (w.current * state_.voidage[c] - w.old * state_.voidageOld[c] + w.oldOld * state_.voidageOldOld[c]) / dt;
+        for (mesh::Index k = m.cellFaceOffsets[c]; k < m.cellFaceOffsets[c + 1]; ++k) {
+            const mesh::Index f = m.cellFaces[k];
+            sum += m.owner[f] == c ? state_.flux[f] : -state_.flux[f];
+        }
+        imbalance[c] = sum;
+    });
+    return imbalance;
+}
+
+ScalarField GasSolver::staticPressure() const {
+    const mesh::Mesh& m = *mesh_;
+    ScalarField p(m.nCells());
+    parallelFor(m.nCells(), [&](std::int64_t c) {
+        p[c] = state_.pressure[c] + settings_.density * settings_.gravity.dot(m.cellCentres[c]);
+    });
+    return p;
+}
+
+std::size_t GasSolver::memoryBytes() const {
+    const std::size_t cells = static_cast<std::size_t>(mesh_->nCells());
+    return state_.memoryBytes() + deltas_.memoryBytes() + pattern_->memoryBytes() + velocityGradient_.memoryBytes() +
+           pressureGradient_.memoryBytes() + voidageGradient_.memoryBytes() + momentum_.memoryBytes() +
+           pressureEquation_.memoryBytes() + sizeof(double) * (cells * (3 + 1 + 9 + 3) + boundaryPressure_.size());
+}
+
+} // namespace cgdem::gas

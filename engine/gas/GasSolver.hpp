@@ -1,0 +1,88 @@
+#pragma once
+// One gas time step of the volume-averaged incompressible equations, Model A (PHYSICS.md §1):
+//   V (eps^{n+1} - eps^n)/dt + sum_f F_f = 0,                 F_f = eps_f u_f . S_f
+//   rho [d(eps u)/dt + div(eps u u)] = -eps grad p + div(eps mu grad u) + eps rho g - K u + S
+// on collocated cells: implicit Euler or BDF2, upwind or van Leer convection with deferred correction,
+// over-relaxed non-orthogonal diffusion, PISO pressure correction (Issa 1986) with Rhie-Chow face fluxes
+// weighted by eps and the transient correction of the face flux (OpenFOAM's ddtCorr), and SIMPLE-style
+// outer iterations with relaxation as an option. Gravity is absorbed in p_rgh = p - rho g . x.
+#include <functional>
+#include <memory>
+
+#include "engine/gas/CellMatrix.hpp"
+#include "engine/gas/FaceDeltas.hpp"
+#include "engine/gas/GasBoundary.hpp"
+#include "engine/gas/GasSettings.hpp"
+#include "engine/gas/GasState.hpp"
+#include "engine/gas/LeastSquaresGradient.hpp"
+
+namespace cgdem::gas {
+
+struct GasStepReport {
+    int pressureIterations = 0;      // CG iterations summed over all pressure solves of the step
+    int pressureSolves = 0;
+    int momentumIterations = 0;      // BiCGSTAB iterations summed over components and outer iterations
+    double momentumResidual = 0.0;   // initial residual of the first momentum solve (x component)
+    double pressureResidual = 0.0;   // initial residual of the last pressure solve
+    double pressureFinalResidual = 0.0;
+    bool converged = true;           // every linear solve reached its tolerance
+    double continuityGlobal = 0.0;   // |sum over cells of the mass imbalance| / flux scale
+    double continuityLocal = 0.0;    // sum over cells of |imbalance| / flux scale
+};
+
+class GasSolver {
+public:
+    GasSolver(std::shared_ptr<const mesh::Mesh> mesh, GasSettings settings, GasBoundary boundary);
+
+    const mesh::Mesh& mesh() const { return *mesh_; }
+    const GasSettings& settings() const { return settings_; }
+    GasBoundary& boundary() { return boundary_; }
+    GasState& state() { return state_; }
+    const GasState& state() const { return state_; }
+
+    // Prescribes eps at cell centres and faces (all time levels) from a function of position.
+    void prescribeVoidage(const std::function<double(const Vec3&)>& voidage);
+    // Sets the velocity and the face fluxes consistent with it (interpolated), at all time levels.
+    void setVelocity(const std::function<Vec3(const Vec3&)>& velocity);
+    // Sets p_rgh to the hydrostatic equilibrium of the pressure outlets (their mean p_rgh), or 0.
+    void initialisePressure();
+
+    GasStepReport advance(double dt);
+
+    // p = p_rgh + rho g . x at the cell centres [Pa].
+    ScalarField staticPressure() const;
+    // Mass imbalance of each cell in the last step [m3/s]: sum of outward fluxes + V d(eps)/dt.
+    const ScalarField& lastImbalance() const { return imbalance_; }
+    std::size_t memoryBytes() const;
+
+private:
+    struct TimeWeights { double current = 1.0, old = 1.0, oldOld = 0.0; };
+    TimeWeights timeWeights() const;
+    void updateFaceVoidage();
+    void updateBoundaryConditions();
+    void assembleMomentum(double dt, const TimeWeights& weights);
+    void solveMomentum(GasStepReport& report);
+    void correctPressure(double dt, const TimeWeights& weights, GasStepReport& report);
+    void computeVelocityGradients();
+    ScalarField computeImbalance(double dt, const TimeWeights& weights) const;
+
+    std::shared_ptr<const mesh::Mesh> mesh_;
+    GasSettings settings_;
+    GasBoundary boundary_;
+    FaceDeltas deltas_;
+    std::shared_ptr<const MatrixPattern> pattern_;
+    std::vector<char> velocityBoundaryFaces_, pressureBoundaryFaces_;
+    LeastSquaresGradient velocityGradient_, pressureGradient_, voidageGradient_;
+    // p_rgh on boundary faces: fixed on pressure outlets; elsewhere the value whose normal gradient gives
+    // the prescribed flux (OpenFOAM's fixedFluxPressure), so the cell gradient next to an inlet or wall
+    // sees the true normal pressure gradient (drag, viscous stress) instead of zero.
+    std::vector<double> boundaryPressure_;
+    GasState state_;
+    CellMatrix momentum_, pressureEquation_;
+    VectorField momentumSource_;             // right-hand side without the pressure gradient [N]
+    ScalarField pressureCoefficient_;        // eps (Model A) or 1 (Model B)
+    VectorField velocityGradients_[3], pressureGradientValues_;
+    ScalarField imbalance_;
+};
+
+} // namespace cgdem::gas

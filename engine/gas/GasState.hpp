@@ -1,0 +1,30 @@
+#pragma once
+// Fields of the volume-averaged gas (PHYSICS.md §1) on one mesh, as structs of arrays. Velocity is
+// interstitial (u; the superficial velocity is eps u); the solved pressure is p_rgh = p - rho g . x, so
+// that gravity enters through the pressure only and gas at rest stays exactly at rest on any mesh; the
+// static pressure is recovered for output. The coupling writes voidage, exchangeCoefficient and
+// exchangeSource before a gas step (lagged by one step, DESIGN.md "Data flow").
+#include <cstddef>
+#include <vector>
+
+#include "engine/gas/CellFields.hpp"
+
+namespace cgdem::gas {
+
+struct GasState {
+    VectorField velocity, velocityOld, velocityOldOld;   // u at n+1 (current), n, n-1 [m/s]
+    ScalarField pressure;                                // p_rgh [Pa]
+    std::vector<double> flux, fluxOld, fluxOldOld;       // superficial face flux eps_f u_f . S_f [m3/s]
+    ScalarField voidage, voidageOld, voidageOldOld;      // eps at n+1, n, n-1
+    std::vector<double> faceVoidage;                     // eps on every face
+    bool faceVoidageGiven = false;                       // true: faceVoidage is prescribed, not interpolated
+    ScalarField exchangeCoefficient;                     // K: -K u^{n+1} in the momentum equation [kg/(m3 s)]
+    VectorField exchangeSource;                          // explicit momentum source S [N/m3]
+    VectorField boundaryVelocity;                        // u on each boundary face
+    long steps = 0;                                      // completed gas steps
+
+    GasState(long cells, long faces, long boundaryFaces);
+    std::size_t memoryBytes() const;
+};
+
+} // namespace cgdem::gas

@@ -1,0 +1,95 @@
+// Continuity per step (VALIDATION.md §2: <= 1e-8 relative) in a developing channel flow whose voidage
+// changes in time and space (the d(eps)/dt term of the pressure equation), BDF2 and Euler, hex and
+// jittered tets; and 1 vs 2 threads give bitwise identical fields (DESIGN.md "Determinism").
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+
+#include <tbb/global_control.h>
+
+#include "GasTestSupport.hpp"
+
+using namespace cgdem;
+using namespace cgdem::gas;
+
+namespace {
+
+struct RunResult {
+    VectorField velocity;
+    ScalarField pressure;
+    std::vector<double> flux;
+    double worstContinuity = 0.0;        // |net mass imbalance| / boundary flux, worst step
+    double worstLocalContinuity = 0.0;   // sum of |cell imbalances| / boundary flux, worst step
+    int pressureIterations = 0;
+};
+
+RunResult runChannel(mesh::CellType type, TimeScheme timeScheme, int steps) {
+    mesh::BoxSpec spec;
+    spec.upper = Vec3(0.2, 0.05, 0.05);
+    spec.cells = {16, 5, 5};
+    spec.type = type;
+    spec.jitter = type == mesh::CellType::Tetra ? 0.2 : 0.0;
+    spec.sideNames = {"inlet", "outlet", "walls", "walls", "walls", "walls"};
+    auto mesh = test::boxMesh(spec);
+    GasSettings settings;
+    settings.density = 1.2;
+    settings.viscosity = 1e-3;
+    settings.timeScheme = timeScheme;
+    auto inlet = test::boundaryOf("inlet", "velocity_inlet");
+    inlet.velocity = Vector3{0.5, 0.05, 0.0};
+    GasSolver solver = test::makeSolver(mesh, settings, {{"inlet", inlet}, {"outlet", test::boundaryOf("outlet", "pressure_outlet")},
+                                                         {"walls", test::boundaryOf("walls", "wall")}});
+    RunResult result;
+    const double dt = 2e-3;
+    for (int step = 0; step < steps; ++step) {
+        // A voidage wave as the coupling would deliver it: cell values only, faces interpolated.
+        const double t = (step + 1) * dt;
+        for (mesh::Index c = 0; c < mesh->nCells(); ++c) {
+            const Vec3& x = mesh->cellCentres[c];
+            solver.state().voidage[c] = 0.7 + 0.15 * std::sin(30.0 * x.x() - 40.0 * t) * std::cos(20.0 * x.y());
+        }
+        const GasStepReport report = solver.advance(dt);
+        EXPECT_TRUE(report.converged) << "step " << step;
+        result.worstContinuity = std::max(result.worstContinuity, report.continuityGlobal);
+        result.worstLocalContinuity = std::max(result.worstLocalContinuity, report.continuityLocal);
+        result.pressureIterations += report.pressureIterations;
+    }
+    result.velocity = solver.state().velocity;
+    result.pressure = solver.state().pressure;
+    result.flux = solver.state().flux;
+    return result;
+}
+
+} // namespace
+
+TEST(GasContinuity, PerStepImbalanceBelow1e8WithChangingVoidage) {
+    for (auto type : {mesh::CellType::Hexa, mesh::CellType::Tetra})
+        for (auto scheme : {TimeScheme::Euler, TimeScheme::Bdf2}) {
+            const RunResult run = runChannel(type, scheme, 15);
+            EXPECT_LE(run.worstContinuity, 1e-8) << "type " << static_cast<int>(type) << " scheme " << static_cast<int>(scheme);
+            // Cell by cell the imbalance is the pressure solver's residual (tolerance 1e-10 on |b|).
+            EXPECT_LE(run.worstLocalContinuity, 1e-7) << "type " << static_cast<int>(type) << " scheme " << static_cast<int>(scheme);
+            std::printf("continuity: global %.3g, local %.3g\n", run.worstContinuity, run.worstLocalContinuity);
+            EXPECT_TRUE(run.velocity.allFinite());
+        }
+}
+
+TEST(GasDeterminism, OneAndTwoThreadsBitwiseIdentical) {
+    RunResult one, two;
+    {
+        tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
+        one = runChannel(mesh::CellType::Tetra, TimeScheme::Bdf2, 8);
+    }
+    {
+        tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 2);
+        two = runChannel(mesh::CellType::Tetra, TimeScheme::Bdf2, 8);
+    }
+    ASSERT_EQ(one.velocity.size(), two.velocity.size());
+    EXPECT_EQ(std::memcmp(one.velocity.data(), two.velocity.data(), sizeof(double) * one.velocity.size()), 0);
+    EXPECT_EQ(std::memcmp(one.pressure.data(), two.pressure.data(), sizeof(double) * one.pressure.size()), 0);
+    EXPECT_EQ(std::memcmp(one.flux.data(), two.flux.data(), sizeof(double) * one.flux.size()), 0);
+    EXPECT_EQ(one.pressureIterations, two.pressureIterations);
+    EXPECT_GT(one.velocity.cwiseAbs().maxCoeff(), 0.1);   // the flow actually developed
+}
