@@ -33,6 +33,9 @@ struct GasStepReport {
 class GasSolver {
 public:
     GasSolver(std::shared_ptr<const mesh::Mesh> mesh, GasSettings settings, GasBoundary boundary);
+    // The gradient operators refer to the solver's own face geometry: construct in place, never move.
+    GasSolver(const GasSolver&) = delete;
+    GasSolver& operator=(const GasSolver&) = delete;
 
     const mesh::Mesh& mesh() const { return *mesh_; }
     const GasSettings& settings() const { return settings_; }

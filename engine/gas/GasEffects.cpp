@@ -1,0 +1,90 @@
+// The gas effect of a scene with [gas]: one task in the Advance phase (concurrent with the DEM branch)
+// that takes one PISO step of the GasSolver. In a pure-CFD scene the voidage is the prescribed
+// [gas] voidage and the exchange fields stay zero; with [particles] the coupling effects provide them
+// (written into GasState before the step, read here as previous-step values).
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "engine/gas/GasSolver.hpp"
+#include "engine/graph/Effect.hpp"
+#include "engine/graph/SimulationState.hpp"
+#include "mesh/InputError.hpp"
+
+namespace cgdem::gas {
+namespace {
+
+// What the effect keeps between steps: the solver, interleaved copies for output, and run statistics.
+struct GasRun {
+    GasRun(std::shared_ptr<const mesh::Mesh> mesh, GasSettings settings, GasBoundary boundary)
+        : solver(std::move(mesh), std::move(settings), std::move(boundary)) {}
+    GasSolver solver;
+    std::vector<double> velocityOut, pressureOut;
+    GasStepReport last;
+    double worstImbalance = 0.0;
+    long pressureIterations = 0, steps = 0;
+
+    void publish() {
+        const auto& state = solver.state();
+        const long n = state.pressure.size();
+        velocityOut.resize(3 * n);
+        for (long c = 0; c < n; ++c)
+            for (int i = 0; i < 3; ++i) velocityOut[3 * c + i] = state.velocity(c, i);
+        const ScalarField p = solver.staticPressure();
+        pressureOut.assign(p.data(), p.data() + n);
+    }
+};
+
+std::vector<graph::Task> makeGasTasks(const CaseParams& params, graph::SimulationState& state) {
+    const std::string configName = params.configFile.filename().string();
+    GasSettings settings = GasSettings::fromParams(*params.gas, configName);
+    GasBoundary boundary = GasBoundary::fromParams(*state.mesh, params.boundaries, settings.density, configName);
+    GasRun& run = state.emplace<GasRun>(state.mesh, settings, std::move(boundary));
+    const bool coupled = params.particles.has_value();
+    if (!coupled) {
+        const double eps = params.gas->voidage;
+        run.solver.prescribeVoidage([eps](const Vec3&) { return eps; });
+    }
+    run.publish();
+    const GasState& gas = run.solver.state();
+    const long nCells = gas.pressure.size();
+    state.cellFields.push_back({"voidage", 1, [&gas, nCells] { return std::span<const double>(gas.voidage.data(), nCells); }, {}});
+    state.cellFields.push_back({"gas_velocity", 3, [&run] { return std::span<const double>(run.velocityOut); }, {}});
+    state.cellFields.push_back({"pressure", 1, [&run] { return std::span<const double>(run.pressureOut); }, {}});
+    state.cellFields.push_back({"exchange_coefficient", 1,
+                                [&gas, nCells] { return std::span<const double>(gas.exchangeCoefficient.data(), nCells); }, {}});
+    state.summaryValues["conservation.gas_mass_imbalance_rel"] = [&run] { return run.worstImbalance; };
+    state.summaryValues["gas.pressure_iterations_per_step"] = [&run] {
+        return run.steps > 0 ? static_cast<double>(run.pressureIterations) / run.steps : 0.0;
+    };
+    state.summaryValues["gas.max_velocity_m_s"] = [&run] { return run.solver.state().velocity.rowwise().norm().maxCoeff(); };
+    state.memory.push_back({"gas", [&run] { return run.solver.memoryBytes(); }});
+
+    graph::Task step;
+    step.name = "gas.piso_step";
+    step.writes = {"gas.velocity", "gas.pressure", "gas.flux"};
+    if (coupled) step.readsPrevious = {"coupling.voidage", "coupling.exchange_coefficient", "coupling.exchange_source"};
+    step.body = [&run](const graph::StepContext& context) {
+        run.last = run.solver.advance(context.dt);
+        ++run.steps;
+        run.pressureIterations += run.last.pressureIterations;
+        run.worstImbalance = std::max(run.worstImbalance, run.last.continuityGlobal);
+        if (!run.solver.state().velocity.allFinite())
+            throw InstabilityError(fmt::format("gas step {} at t = {:.6g} s: non-finite gas velocity (check [gas] dt against "
+                                               "the cell size and velocity)", context.step, context.time));
+        run.publish();
+    };
+    return {std::move(step)};
+}
+
+CGDEM_REGISTER_EFFECT(graph::Effect{
+    "gas.piso",
+    graph::Phase::Advance,
+    "volume-averaged incompressible gas: PISO with Rhie-Chow fluxes, implicit exchange coefficient",
+    [](const CaseParams& params) { return params.gas.has_value(); },
+    makeGasTasks,
+});
+
+} // namespace
+} // namespace cgdem::gas
