@@ -452,7 +452,6 @@ GasParams readGas(Section& section) {
     gas.dt = section.take<double>("dt");
     gas.turbulence = section.take<std::string>("turbulence");
     gas.momentumModel = section.take<std::string>("momentum_model");
-    gas.gravity = section.take<Vector3>("gravity");
     gas.voidage = section.take<double>("voidage");
     gas.convection = section.take<std::string>("convection");
     gas.timeScheme = section.take<std::string>("time_scheme");
@@ -680,7 +679,7 @@ Values boundaryValues(const BoundaryParams& boundary) {
 
 Values gasValues(const GasParams& gas) {
     return {{"density", gas.density}, {"viscosity", gas.viscosity}, {"dt", gas.dt}, {"turbulence", gas.turbulence},
-            {"momentum_model", gas.momentumModel}, {"gravity", gas.gravity}, {"voidage", gas.voidage},
+            {"momentum_model", gas.momentumModel}, {"voidage", gas.voidage},
             {"convection", gas.convection}, {"time_scheme", gas.timeScheme}, {"correctors", static_cast<long long>(gas.correctors)},
             {"outer_correctors", static_cast<long long>(gas.outerCorrectors)},
             {"non_orthogonal_correctors", static_cast<long long>(gas.nonOrthogonalCorrectors)},

@@ -127,7 +127,6 @@ std::vector<SectionSchema> buildSchema() {
              "Turbulence model."),
          key("momentum_model", VT::String, std::string("A"), oneOf({"A", "B"}), "",
              "Volume-averaged momentum form (PHYSICS.md section 1)."),
-         key("gravity", VT::Vector3, Vec3{0.0, 0.0, -9.81}, {}, "m/s2", "Gravitational acceleration."),
          key("voidage", VT::Float, 1.0, range(above(0.0), atMost(1.0)), "",
              "Prescribed uniform voidage of a gas-only run (porous zone, verification); with [particles] the coupling provides it."),
          key("convection", VT::String, std::string("van_leer"), oneOf({"upwind", "van_leer"}), "",

@@ -38,7 +38,7 @@ struct GasRun {
 
 std::vector<graph::Task> makeGasTasks(const CaseParams& params, graph::SimulationState& state) {
     const std::string configName = params.configFile.filename().string();
-    GasSettings settings = GasSettings::fromParams(*params.gas, configName);
+    GasSettings settings = GasSettings::fromParams(*params.gas, params.gravity, configName);
     GasBoundary boundary = GasBoundary::fromParams(*state.mesh, params.boundaries, settings.density, configName);
     GasRun& run = state.emplace<GasRun>(state.mesh, settings, std::move(boundary));
     const bool coupled = params.particles.has_value();

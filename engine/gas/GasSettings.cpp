@@ -6,14 +6,14 @@
 
 namespace cgdem::gas {
 
-GasSettings GasSettings::fromParams(const GasParams& params, const std::string& configName) {
+GasSettings GasSettings::fromParams(const GasParams& params, const Vector3& gravity, const std::string& configName) {
     if (params.turbulence != "laminar")
         throw InputError(fmt::format("{}: gas.turbulence = \"{}\": this solver has no turbulence model yet; valid: laminar",
                                      configName, params.turbulence));
     GasSettings settings;
     settings.density = params.density;
     settings.viscosity = params.viscosity;
-    settings.gravity = Vec3(params.gravity[0], params.gravity[1], params.gravity[2]);
+    settings.gravity = Vec3(gravity[0], gravity[1], gravity[2]);
     settings.model = params.momentumModel == "B" ? MomentumModel::B : MomentumModel::A;
     settings.convection = params.convection == "upwind" ? ConvectionScheme::Upwind : ConvectionScheme::VanLeer;
     settings.timeScheme = params.timeScheme == "bdf2" ? TimeScheme::Bdf2 : TimeScheme::Euler;

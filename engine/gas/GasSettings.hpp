@@ -34,7 +34,8 @@ struct GasSettings {
     SolverControl momentumSolver{1e-9, 500};
 
     // From the case's [gas] section; throws InputError for choices this solver does not provide.
-    static GasSettings fromParams(const GasParams& params, const std::string& configName);
+    // gravity: the case's [case] gravity, shared with the DEM.
+    static GasSettings fromParams(const GasParams& params, const Vector3& gravity, const std::string& configName);
 };
 
 } // namespace cgdem::gas

@@ -41,7 +41,6 @@ struct GasParams {
     double dt = 5e-5;               // gas time step [s]
     std::string turbulence = "laminar";
     std::string momentumModel = "A";  // volume-averaging form, PHYSICS.md §1 (A | B)
-    Vector3 gravity{0.0, 0.0, -9.81};   // [m/s2]
     double voidage = 1.0;              // prescribed voidage of a pure-CFD run (porous zone, verification)
     std::string convection = "van_leer";  // upwind | van_leer
     std::string timeScheme = "euler";     // euler | bdf2

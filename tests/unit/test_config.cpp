@@ -75,6 +75,7 @@ void expectBadLine(const std::string& name, const std::string& content, const st
 
 const std::string fullConfig = R"([case]
 name = "rect_bed"
+gravity = [0.0, -9.81, 0.0]
 
 [mesh]
 file = "bed.geo"
@@ -107,7 +108,6 @@ viscosity = 1.855e-5
 dt = 5e-5
 turbulence = "laminar"
 momentum_model = "B"
-gravity = [0.0, -9.81, 0.0]
 voidage = 0.9
 convection = "upwind"
 time_scheme = "bdf2"
@@ -229,7 +229,7 @@ TEST(Config, FullConfigReadsEveryValue) {
     ASSERT_TRUE(params.gas && params.particles);
     EXPECT_DOUBLE_EQ(params.gas->viscosity, 1.855e-5);
     EXPECT_EQ(params.gas->momentumModel, "B");
-    EXPECT_EQ(params.gas->gravity, (Vector3{0.0, -9.81, 0.0}));
+    EXPECT_EQ(params.gravity, (Vector3{0.0, -9.81, 0.0}));
     EXPECT_DOUBLE_EQ(params.gas->voidage, 0.9);
     EXPECT_EQ(params.gas->convection, "upwind");
     EXPECT_EQ(params.gas->timeScheme, "bdf2");
