@@ -163,3 +163,44 @@ TEST(RunCase, UnwritableOutputFolderFailsLoudly) {
     EXPECT_EQ(run("run " + dir.string() + " --quiet --out " + (dir / "a_file" / "out").string(), &log), 1);
     EXPECT_THAT(log, HasSubstr("a_file/out"));
 }
+
+TEST(RunCase, RealPureGasSceneHasNoDemNodes) {
+    const CaseParams params = io::loadConfig(std::filesystem::path(CGDEM_SOURCE_DIR) / "cases/duct");
+    graph::Simulation simulation(params, io::loadCaseMesh(params));
+    EXPECT_EQ(simulation.graph().dem(), nullptr);
+    bool hasGas = false;
+    for (const auto& task : simulation.graph().profile()) {
+        EXPECT_THAT(task.name, ::testing::Not(::testing::StartsWith("dem")));
+        EXPECT_THAT(task.name, ::testing::Not(::testing::StartsWith("coupling.")));
+        hasGas |= task.name.rfind("gas.", 0) == 0;
+    }
+    EXPECT_TRUE(hasGas);
+    // No parcel arrays either: nothing publishes parcel fields.
+    EXPECT_FALSE(static_cast<bool>(simulation.state().parcelPositions));
+    EXPECT_TRUE(simulation.state().parcelFields.empty());
+}
+
+TEST(RunCase, StudyOfThreeRealVariantsWritesTableAndPlot) {
+    const auto dir = writeTinyCase();
+    const auto out = dir / "study";
+    std::filesystem::remove_all(out);
+    std::string log;
+    ASSERT_EQ(run("study " + dir.string() + " --vary coarse_graining.scale_factor=1,1.5,2 --end 0.01 --out " + out.string(), &log), 0) << log;
+    std::ifstream csv(out / "study.csv");
+    std::string header, line;
+    std::getline(csv, header);
+    EXPECT_THAT(header, HasSubstr("wall_time_s"));
+    EXPECT_THAT(header, HasSubstr("speed_up"));
+    int rows = 0;
+    while (std::getline(csv, line)) {
+        if (line.empty()) continue;
+        ++rows;
+        EXPECT_THAT(line, HasSubstr("ok"));
+    }
+    EXPECT_EQ(rows, 3);
+    EXPECT_TRUE(std::filesystem::exists(out / "study.md"));
+    EXPECT_GT(std::filesystem::file_size(out / "study.png"), 1000u);
+    // Each variant is a complete run of its own.
+    for (const char* variant : {"scale_factor-1", "scale_factor-1.5", "scale_factor-2"})
+        EXPECT_TRUE(std::filesystem::exists(out / variant / "summary.json")) << variant;
+}
