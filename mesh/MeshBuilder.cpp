@@ -302,18 +302,10 @@ Mesh buildMesh(const RawMesh& raw, const BuildOptions& options) {
 
     // 6. Every cell closed: the outward area vectors sum to zero (a consequence of consistent faces; a
     // failure means a face list bug or a corrupt element).
-    for (Index c = 0; c < nCells; ++c) {
-        Vec3 sum = Vec3::Zero();
-        double magnitude = 0.0;
-        for (Index k = mesh.cellFaceOffsets[c]; k < mesh.cellFaceOffsets[c + 1]; ++k) {
-            const Index f = mesh.cellFaces[k];
-            sum += (mesh.owner[f] == c ? 1.0 : -1.0) * mesh.faceAreas[f];
-            magnitude += mesh.faceAreas[f].norm();
-        }
-        if (sum.norm() > 1e-10 * magnitude)
+    for (Index c = 0; c < nCells; ++c)
+        if (const double closure = cellClosureError(mesh, c); closure > 1e-10)
             throw InputError(fmt::format("{}: open cell: element {} at {} has face area vectors summing to {:.3e} of their total",
-                                         raw.source, raw.cellTags[c], fmtPoint(mesh.cellCentres[c]), sum.norm() / magnitude));
-    }
+                                         raw.source, raw.cellTags[c], fmtPoint(mesh.cellCentres[c]), closure));
     return mesh;
 }
 

@@ -40,6 +40,17 @@ FaceGeometry faceGeometry(std::span<const Vec3> points) {
     return {weightSum > 0.0 ? Vec3(weightedCentre / weightSum) : estimate, area};
 }
 
+double cellClosureError(const Mesh& mesh, Index cell) {
+    Vec3 sum = Vec3::Zero();
+    double magnitude = 0.0;
+    for (Index k = mesh.cellFaceOffsets[cell]; k < mesh.cellFaceOffsets[cell + 1]; ++k) {
+        const Index f = mesh.cellFaces[k];
+        sum += (mesh.owner[f] == cell ? 1.0 : -1.0) * mesh.faceAreas[f];
+        magnitude += mesh.faceAreas[f].norm();
+    }
+    return magnitude > 0.0 ? sum.norm() / magnitude : 0.0;
+}
+
 void computeGeometry(Mesh& mesh) {
     const Index nFaces = mesh.nFaces();
     const Index nCells = mesh.nCells();

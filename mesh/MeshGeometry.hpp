@@ -20,4 +20,7 @@ FaceGeometry faceGeometry(std::span<const Vec3> points);
 // Fills cellVolumes, cellCentres, faceAreas, faceCentres and faceWeights of a mesh whose addressing is set.
 void computeGeometry(Mesh& mesh);
 
+// |sum of the outward face area vectors| / sum of their magnitudes for one cell: 0 for a closed cell.
+double cellClosureError(const Mesh& mesh, Index cell);
+
 } // namespace cgdem::mesh

@@ -7,6 +7,7 @@
 
 #include "io/CaseMesh.hpp"
 #include "mesh/Mesh.hpp"
+#include "mesh/MeshGeometry.hpp"
 
 using namespace cgdem;
 using namespace cgdem::mesh;
@@ -16,16 +17,7 @@ const std::filesystem::path kCases = std::filesystem::path(CGDEM_SOURCE_DIR) / "
 
 double maxClosureError(const Mesh& mesh) {
     double worst = 0.0;
-    for (Index c = 0; c < mesh.nCells(); ++c) {
-        Vec3 sum = Vec3::Zero();
-        double total = 0.0;
-        for (Index k = mesh.cellFaceOffsets[c]; k < mesh.cellFaceOffsets[c + 1]; ++k) {
-            const Index f = mesh.cellFaces[k];
-            sum += (mesh.owner[f] == c ? 1.0 : -1.0) * mesh.faceAreas[f];
-            total += mesh.faceAreas[f].norm();
-        }
-        worst = std::max(worst, sum.norm() / total);
-    }
+    for (Index c = 0; c < mesh.nCells(); ++c) worst = std::max(worst, cellClosureError(mesh, c));
     return worst;
 }
 } // namespace

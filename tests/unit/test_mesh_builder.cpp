@@ -27,16 +27,7 @@ BoxSpec bedSpec(CellType type, std::array<int, 3> cells) {
 }
 
 void expectClosedCells(const Mesh& mesh) {
-    for (Index c = 0; c < mesh.nCells(); ++c) {
-        Vec3 sum = Vec3::Zero();
-        double total = 0.0;
-        for (Index k = mesh.cellFaceOffsets[c]; k < mesh.cellFaceOffsets[c + 1]; ++k) {
-            const Index f = mesh.cellFaces[k];
-            sum += (mesh.owner[f] == c ? 1.0 : -1.0) * mesh.faceAreas[f];
-            total += mesh.faceAreas[f].norm();
-        }
-        ASSERT_LE(sum.norm(), 1e-12 * total) << "cell " << c;
-    }
+    for (Index c = 0; c < mesh.nCells(); ++c) ASSERT_LE(cellClosureError(mesh, c), 1e-12) << "cell " << c;
 }
 
 } // namespace
