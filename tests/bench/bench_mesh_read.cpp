@@ -3,7 +3,7 @@
 // seconds per phase and peak memory. Run once per thread count, each in its own process, so the peak
 // resident size belongs to that run:
 //   build/bench/bench_mesh_read --threads 1   and   --threads 2
-// The .msh is generated once from cases/rect_bed/rect_bed.geo (tetrahedra, --size, default 4.6 mm ≈ 1 M
+// The .msh is generated once from cases/rect_bed/rect_bed.geo (tetrahedra, --size, default 4.1 mm ≈ 1 M
 // cells) with the gmsh API into --cache (default build/bench/cache) and reused.
 #include <sys/resource.h>
 
@@ -33,7 +33,7 @@ double secondsSince(std::chrono::steady_clock::time_point t) {
 
 int main(int argc, char** argv) {
     int threads = 2;
-    double size = 0.0046;
+    double size = 0.0041;
     std::filesystem::path cache = std::filesystem::path(CGDEM_SOURCE_DIR) / "build" / "bench" / "cache";
     for (int i = 1; i + 1 < argc; i += 2) {
         const std::string key = argv[i];
