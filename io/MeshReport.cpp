@@ -10,6 +10,7 @@
 #include "io/VtkWriter.hpp"
 #include "mesh/CellClusters.hpp"
 #include "mesh/MeshQuality.hpp"
+#include "mesh/Renumbering.hpp"
 
 namespace cgdem::io {
 
@@ -59,6 +60,7 @@ void reportMesh(const std::filesystem::path& caseOrMesh, const MeshReportOptions
                     {"min_volume_m3", quality.minVolume},
                     {"max_volume_m3", quality.maxVolume}};
     j["memory_bytes"] = mesh.memoryBytes();
+    j["cell_bandwidth"] = mesh::cellBandwidth(mesh);
     j["clusters"] = {{"count", clusters.clusterCount},
                      {"mean_cells", double(mesh.nCells()) / clusters.clusterCount},
                      {"target_cells", mesh::cellsPerCluster(mesh, clusterTarget)}};
@@ -89,6 +91,8 @@ void reportMesh(const std::filesystem::path& caseOrMesh, const MeshReportOptions
                        quality.maxNonOrthogonality, quality.meanNonOrthogonality, quality.maxSkewness, quality.maxAspectRatio);
     out << fmt::format("  cell volume min {:.4g} max {:.4g} m3; memory {:.1f} MB ({:.0f} B per cell)\n", quality.minVolume,
                        quality.maxVolume, mesh.memoryBytes() / 1e6, double(mesh.memoryBytes()) / mesh.nCells());
+    out << fmt::format("  cell bandwidth {} (largest |owner - neighbour|; [mesh] renumber = true reorders by RCM)\n",
+                       mesh::cellBandwidth(mesh));
     out << fmt::format("  cell clusters {} (mean {:.2f} cells, target {:.2f})\n", clusters.clusterCount,
                        double(mesh.nCells()) / clusters.clusterCount, mesh::cellsPerCluster(mesh, clusterTarget));
     out << "  wrote " << (outDir / "mesh.vtu").string() << "\n";
