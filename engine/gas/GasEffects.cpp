@@ -41,6 +41,7 @@ std::vector<graph::Task> makeGasTasks(const CaseParams& params, graph::Simulatio
     GasSettings settings = GasSettings::fromParams(*params.gas, params.gravity, configName);
     GasBoundary boundary = GasBoundary::fromParams(*state.mesh, params.boundaries, settings.density, configName);
     GasRun& run = state.emplace<GasRun>(state.mesh, settings, std::move(boundary));
+    state.emplace<GasSolver*>(&run.solver);   // for the coupling effects (state.find<GasSolver*>())
     const bool coupled = params.particles.has_value();
     if (!coupled) {
         const double eps = params.gas->voidage;

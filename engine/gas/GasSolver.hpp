@@ -56,6 +56,8 @@ public:
     ScalarField staticPressure() const;
     // Mass imbalance of each cell in the last step [m3/s]: sum of outward fluxes + V d(eps)/dt.
     const ScalarField& lastImbalance() const { return imbalance_; }
+    // Cell gradient of p_rgh of the last pressure correction [Pa/m] (the coupling's pressure-gradient force).
+    const VectorField& pressureGradient() const { return pressureGradientValues_; }
     std::size_t memoryBytes() const;
 
 private:

@@ -1,0 +1,35 @@
+// coupling.drag: drag (implicit on the parcel side) and the Model A pressure-gradient force per parcel,
+// from the gas of step n+1 and the parcels' non-fluid force of their last gather.
+#include "engine/coupling/CouplingSetup.hpp"
+#include "engine/dem/DemSetup.hpp"
+#include "engine/graph/Effect.hpp"
+
+namespace cgdem::coupling {
+namespace {
+
+std::vector<graph::Task> makeTasks(const CaseParams& params, graph::SimulationState& state) {
+    CouplingSystem& coupling = couplingSystemOf(params, state);
+    dem::DemSystem& dem = dem::demSystemOf(params, state);
+    auto nonFluid = std::make_shared<std::vector<Vec3>>();
+    graph::Task task;
+    task.name = "coupling.drag";
+    task.reads = {"coupling.voidage", "gas.velocity", "gas.pressure", "dem.cells", "dem.force"};
+    if (params.coupling.dragCorrection != "none") task.reads.push_back("coupling.drag_correction");
+    task.writes = {"coupling.parcel_drag"};
+    task.body = [&coupling, &dem, &state, nonFluid](const graph::StepContext& context) {
+        const std::size_t n = dem.parcels.size();
+        nonFluid->resize(n);
+        for (std::size_t i = 0; i < n; ++i)
+            (*nonFluid)[i] = dem.parcels.force[i] - (i < dem.fluidForce.size() ? dem.fluidForce[i] : Vec3::Zero());
+        coupling.computeDrag(dem.parcels, *nonFluid, gasFieldsOf(gasSolverOf(state)), context.dt);
+    };
+    return {task};
+}
+
+} // namespace
+
+CGDEM_REGISTER_EFFECT(graph::Effect{"coupling.drag", graph::Phase::Couple,
+                                    "drag law per parcel (implicit on the parcel side) and the -V grad p force",
+                                    coupled, makeTasks});
+
+} // namespace cgdem::coupling

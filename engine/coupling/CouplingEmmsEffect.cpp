@@ -1,0 +1,30 @@
+// coupling.emms (only when coupling.drag_correction ≠ "none"): the EMMS heterogeneity index H_d per parcel
+// from the cell voidage and the interstitial slip Reynolds number.
+#include "engine/coupling/CouplingSetup.hpp"
+#include "engine/dem/DemSetup.hpp"
+#include "engine/graph/Effect.hpp"
+
+namespace cgdem::coupling {
+namespace {
+
+std::vector<graph::Task> makeTasks(const CaseParams& params, graph::SimulationState& state) {
+    CouplingSystem& coupling = couplingSystemOf(params, state);
+    dem::DemSystem& dem = dem::demSystemOf(params, state);
+    graph::Task task;
+    task.name = "coupling.emms";
+    task.reads = {"coupling.voidage", "gas.velocity", "dem.cells"};
+    task.writes = {"coupling.drag_correction"};
+    task.body = [&coupling, &dem, &state](const graph::StepContext&) {
+        coupling.correct(dem.parcels, gasFieldsOf(gasSolverOf(state)));
+    };
+    return {task};
+}
+
+} // namespace
+
+CGDEM_REGISTER_EFFECT(graph::Effect{"coupling.emms", graph::Phase::Couple,
+                                    "EMMS drag correction H_d(eps, Re) (yang2003, zhang2010 or a table)",
+                                    [](const CaseParams& p) { return coupled(p) && p.coupling.dragCorrection != "none"; },
+                                    makeTasks});
+
+} // namespace cgdem::coupling

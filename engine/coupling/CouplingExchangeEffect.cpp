@@ -1,0 +1,37 @@
+// coupling.exchange: per-cell K_k and explicit source for the gas's next step (semi-implicit drag), and
+// the held fluid force the DEM adds in its next sub-steps.
+#include "engine/coupling/CouplingSetup.hpp"
+#include "engine/dem/DemSetup.hpp"
+#include "engine/graph/Effect.hpp"
+
+namespace cgdem::coupling {
+namespace {
+
+std::vector<graph::Task> makeTasks(const CaseParams& params, graph::SimulationState& state) {
+    CouplingSystem& coupling = couplingSystemOf(params, state);
+    dem::DemSystem& dem = dem::demSystemOf(params, state);
+    graph::Task task;
+    task.name = "coupling.exchange";
+    task.reads = {"coupling.parcel_drag"};
+    task.writes = {"coupling.exchange_coefficient", "coupling.exchange_source", "coupling.fluid_force"};
+    task.body = [&coupling, &dem, &state](const graph::StepContext&) {
+        coupling.exchange(dem.parcels.size(), dem.parcels.cell);
+        gas::GasState& gas = gasSolverOf(state).state();
+        const auto& k = coupling.exchangeCoefficient();
+        const auto& s = coupling.exchangeSource();
+        for (std::size_t c = 0; c < k.size(); ++c) {
+            gas.exchangeCoefficient[static_cast<long>(c)] = k[c];
+            gas.exchangeSource.row(static_cast<long>(c)) = s[c].transpose();
+        }
+        coupling.writeFluidForce(dem.fluidForce);
+    };
+    return {task};
+}
+
+} // namespace
+
+CGDEM_REGISTER_EFFECT(graph::Effect{"coupling.exchange", graph::Phase::Couple,
+                                    "cell exchange coefficient and source for the gas, held fluid force for the DEM",
+                                    coupled, makeTasks});
+
+} // namespace cgdem::coupling

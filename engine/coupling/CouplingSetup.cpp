@@ -1,0 +1,64 @@
+#include "engine/coupling/CouplingSetup.hpp"
+
+#include <stdexcept>
+
+#include "engine/dem/DemSetup.hpp"
+
+namespace cgdem::coupling {
+
+gas::GasSolver& gasSolverOf(const graph::SimulationState& state) {
+    gas::GasSolver* const* solver = state.find<gas::GasSolver*>();
+    if (!solver || !*solver) throw std::logic_error("coupling: the scene has no gas solver (gas.piso)");
+    return **solver;
+}
+
+GasFields gasFieldsOf(const gas::GasSolver& solver) {
+    return {&solver.state().velocity, &solver.pressureGradient()};
+}
+
+CouplingSystem& couplingSystemOf(const CaseParams& params, graph::SimulationState& state) {
+    if (CouplingSystem* existing = state.find<CouplingSystem>()) return *existing;
+    dem::DemSystem& dem = dem::demSystemOf(params, state);
+    mesh::PointLocator* locator = state.find<mesh::PointLocator>();
+    if (!locator) locator = &state.emplace<mesh::PointLocator>(*state.mesh);
+    CouplingSystem& coupling =
+        state.emplace<CouplingSystem>(CouplingSettings::fromParams(params), state.mesh, *locator, params.caseDir);
+    // The DEM adds the held fluid force only when the column exists.
+    dem.fluidForce.assign(dem.parcels.size(), Vec3::Zero());
+
+    if (const mesh::CellClusters* clusters = coupling.clusters()) {
+        auto ids = std::make_shared<std::vector<std::int64_t>>(clusters->clusterOfCell.begin(), clusters->clusterOfCell.end());
+        state.cellFields.push_back({"cluster_id", 1, {}, [ids] { return std::span<const std::int64_t>(*ids); }});
+    }
+    auto dragOut = std::make_shared<std::vector<double>>();
+    state.parcelFields.push_back({"drag_force", 3, [&coupling, &dem, dragOut] {
+                                      const auto& f = coupling.dragForce();
+                                      dragOut->assign(3 * dem.parcels.size(), 0.0);
+                                      for (std::size_t i = 0; i < std::min(f.size(), dem.parcels.size()); ++i)
+                                          for (int d = 0; d < 3; ++d) (*dragOut)[3 * i + d] = f[i][d];
+                                      return std::span<const double>(*dragOut);
+                                  }, {}});
+    state.summaryCounts["health.clamped_voidage_cells"] = [&coupling] { return coupling.clampedCellsTotal(); };
+    state.summaryCounts["coupling.clamped_cells_last_step"] = [&coupling] { return coupling.clampedCells(); };
+    state.summaryCounts["coupling.spread_cells_last_step"] = [&coupling] { return coupling.spreadCells(); };
+    state.summaryValues["coupling.min_voidage_unclamped"] = [&coupling] { return coupling.minVoidageSeen(); };
+    state.memory.push_back({"coupling", [&coupling] {
+                                const std::size_t cells = coupling.voidage().size(), parcels = coupling.dragForce().size();
+                                return cells * (3 * sizeof(double) + sizeof(Vec3)) + parcels * (3 * sizeof(Vec3) + 2 * sizeof(double));
+                            }});
+    return coupling;
+}
+
+} // namespace cgdem::coupling
+
+namespace cgdem::coupling {
+void giveVoidageToGas(const CouplingSystem& coupling, gas::GasSolver& solver, bool firstStep) {
+    gas::GasState& gas = solver.state();
+    const auto& eps = coupling.voidage();
+    for (std::size_t c = 0; c < eps.size(); ++c) gas.voidage[static_cast<long>(c)] = eps[c];
+    if (firstStep) {
+        gas.voidageOld = gas.voidage;
+        gas.voidageOldOld = gas.voidage;
+    }
+}
+} // namespace cgdem::coupling

@@ -1,0 +1,158 @@
+#include "engine/coupling/CouplingSystem.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <tbb/parallel_for.h>
+
+#include "engine/coupling/ClusterSmoothing.hpp"
+#include "engine/coupling/ParcelDrag.hpp"
+#include "mesh/InputError.hpp"
+
+namespace cgdem::coupling {
+
+CouplingSettings CouplingSettings::fromParams(const CaseParams& params) {
+    CouplingSettings s;
+    const CouplingParams& c = params.coupling;
+    s.drag = c.drag;
+    s.dragCorrection = c.dragCorrection;
+    s.voidage = voidageModelOf(c.voidage);
+    if (c.smoothing == "none") s.smoothing = Smoothing::None;
+    else if (c.smoothing == "cell_clusters") s.smoothing = Smoothing::CellClusters;
+    else if (c.smoothing == "diffusion") s.smoothing = Smoothing::Diffusion;
+    else throw InputError("coupling.smoothing: unknown smoothing '" + c.smoothing + "'; valid: cell_clusters, diffusion, none");
+    if (c.clusterSize > 0.0) s.clusterTarget = mesh::ClusterEdgeLength{c.clusterSize};
+    else s.clusterTarget = mesh::ClusterCellCount{static_cast<double>(c.clusterCells)};
+    s.bandwidth = c.bandwidth;
+    if (!(c.minVoidage > 0.0 && c.minVoidage < 1.0)) throw InputError("coupling.min_voidage: expected a value in (0, 1)");
+    s.minVoidage = c.minVoidage;
+    if (params.gas) {
+        s.gasDensity = params.gas->density;
+        s.gasViscosity = params.gas->viscosity;
+    }
+    s.correctionSource = c;
+    s.gravity = Vec3(params.gravity[0], params.gravity[1], params.gravity[2]);
+    return s;
+}
+
+CouplingSystem::CouplingSystem(CouplingSettings settings, std::shared_ptr<const mesh::Mesh> mesh,
+                               const mesh::PointLocator& locator, const std::filesystem::path& caseDir)
+    : settings_(std::move(settings)), mesh_(std::move(mesh)), locator_(locator) {
+    drag_ = makeDragLaw(settings_.drag);
+    if (settings_.dragCorrection != "none") {
+        CouplingParams p = settings_.correctionSource;
+        p.dragCorrection = settings_.dragCorrection;
+        emms_ = makeEmmsCorrection(p, caseDir);
+    }
+    if (settings_.smoothing == Smoothing::CellClusters) clusters_ = mesh::makeCellClusters(*mesh_, settings_.clusterTarget);
+    if (settings_.smoothing == Smoothing::Diffusion) diffusion_ = std::make_unique<DiffusionSmoothing>(*mesh_, settings_.bandwidth);
+    const std::size_t n = static_cast<std::size_t>(mesh_->nCells());
+    solids_.assign(n, 0.0);
+    voidage_.assign(n, 1.0);
+    cellCoefficient_.assign(n, 0.0);
+    cellSource_.assign(n, Vec3::Zero());
+}
+
+void CouplingSystem::mapVoidage(const dem::ParcelArrays& parcels) {
+    ParcelVolumes volumes{&parcels.position, &parcels.radius, &parcels.cell};
+    SolidsMapping mapping = mapSolids(*mesh_, locator_, volumes, settings_.voidage, settings_.minVoidage);
+    solids_ = std::move(mapping.solids);
+    spreadCells_ = mapping.spreadCells;
+}
+
+void CouplingSystem::smooth() {
+    if (clusters_) smoothOverClusters(*clusters_, mesh_->cellVolumes, solids_);
+    if (diffusion_) diffusion_->smooth(solids_);
+}
+
+void CouplingSystem::finishVoidage() {
+    voidage_ = voidageOf(*mesh_, solids_);
+    for (double e : voidage_) minVoidageSeen_ = std::min(minVoidageSeen_, e);
+    clampedCells_ = clampVoidage(voidage_, settings_.minVoidage);
+    clampedTotal_ += clampedCells_;
+}
+
+double CouplingSystem::parcelCoefficientAt(double eps, double slip, double d0, double l, double hd) const {
+    const double mu = settings_.gasViscosity;
+    DragInput in{eps, eps * settings_.gasDensity * d0 * slip / mu, mu, d0};
+    const double v0 = M_PI / 6.0 * d0 * d0 * d0;
+    return hd * dragWeight(settings_.dragScaling, l) * v0 * drag_->betaPerSolids(in);
+}
+
+namespace {
+Vec3 rowOf(const gas::VectorField* field, std::int32_t cell) {
+    if (!field || cell < 0 || cell >= field->rows()) return Vec3::Zero();
+    return field->row(cell).transpose();
+}
+} // namespace
+
+void CouplingSystem::correct(const dem::ParcelArrays& parcels, const GasFields& gas) {
+    if (!emms_) return;
+    const std::size_t n = parcels.size();
+    correction_.resize(n);
+    const double rho = settings_.gasDensity, mu = settings_.gasViscosity;
+    tbb::parallel_for(std::size_t(0), n, [&](std::size_t i) {
+        const std::int32_t c = parcels.cell[i];
+        const double eps = c >= 0 ? voidage_[c] : 1.0;
+        const double slip = (rowOf(gas.velocity, c) - parcels.velocity[i]).norm();
+        correction_[i] = emms_->correction(eps, rho * parcels.primaryDiameter[i] * slip / mu);
+    });
+}
+
+void CouplingSystem::computeDrag(const dem::ParcelArrays& parcels, const std::vector<Vec3>& nonFluidForce,
+                                 const GasFields& gas, double dt) {
+    const std::size_t n = parcels.size();
+    dragForce_.resize(n);
+    pressureForce_.resize(n);
+    gasSource_.resize(n);
+    parcelCoefficient_.resize(n);
+    const bool corrected = emms_ && correction_.size() == n;
+    const Vec3 hydrostatic = settings_.gasDensity * settings_.gravity;
+    tbb::parallel_for(std::size_t(0), n, [&](std::size_t i) {
+        const std::int32_t c = parcels.cell[i];
+        const double r = parcels.radius[i];
+        pressureForce_[i] = Vec3::Zero();
+        if (settings_.pressureGradientForce && c >= 0) {
+            const Vec3 gradP = rowOf(gas.pressureGradientRgh, c) + hydrostatic;
+            pressureForce_[i] = -(4.0 / 3.0 * M_PI * r * r * r) * gradP;
+        }
+        if (c < 0) {   // not in the mesh: no gas to exchange with
+            dragForce_[i] = Vec3::Zero(); gasSource_[i] = Vec3::Zero(); parcelCoefficient_[i] = 0.0;
+            return;
+        }
+        ParcelDragInput in;
+        in.gasVelocity = rowOf(gas.velocity, c);
+        in.velocity = parcels.velocity[i];
+        in.otherForce = (i < nonFluidForce.size() ? nonFluidForce[i] : Vec3::Zero()) + pressureForce_[i];
+        in.mass = parcels.mass[i];
+        in.coefficient = parcelCoefficientAt(voidage_[c], (in.gasVelocity - in.velocity).norm(), parcels.primaryDiameter[i],
+                                             parcels.scaleFactor[i], corrected ? correction_[i] : 1.0);
+        const ParcelDragResult out = parcelDrag(in, dt, settings_.implicitDrag);
+        dragForce_[i] = out.force;
+        gasSource_[i] = out.gasSource;
+        parcelCoefficient_[i] = out.coefficient;
+    });
+}
+
+void CouplingSystem::exchange(std::size_t nParcels, const std::vector<std::int32_t>& cells) {
+    std::fill(cellCoefficient_.begin(), cellCoefficient_.end(), 0.0);
+    std::fill(cellSource_.begin(), cellSource_.end(), Vec3::Zero());
+    for (std::size_t i = 0; i < nParcels; ++i) {
+        const std::int32_t c = cells[i];
+        if (c < 0) continue;
+        cellCoefficient_[c] += parcelCoefficient_[i];
+        cellSource_[c] += gasSource_[i];
+    }
+    for (std::size_t c = 0; c < cellCoefficient_.size(); ++c) {
+        const double inverseVolume = 1.0 / mesh_->cellVolumes[c];
+        cellCoefficient_[c] *= inverseVolume;
+        cellSource_[c] *= inverseVolume;
+    }
+}
+
+void CouplingSystem::writeFluidForce(std::vector<Vec3>& fluidForce) const {
+    fluidForce.resize(dragForce_.size());
+    for (std::size_t i = 0; i < dragForce_.size(); ++i) fluidForce[i] = dragForce_[i] + pressureForce_[i];
+}
+
+} // namespace cgdem::coupling

@@ -1,0 +1,112 @@
+#pragma once
+// The coupling subsystem of one run (DESIGN.md "Data flow", after the DEM and gas branches joined):
+//   mapVoidage (parcels → cell solids) → [smooth] → finishVoidage (ε, clamp) → [correct] (EMMS H_d per
+//   parcel) → computeDrag (K_i, drag and pressure-gradient force per parcel) → exchange (cell K_k and the
+//   explicit source for the gas, the held fluid force for the DEM).
+// It works on plain arrays (cell velocity and pressure gradient of the gas, parcel columns of the DEM),
+// so tests drive it without a task graph; the effects (Coupling*Effect.cpp) wire it to GasSolver and
+// DemSystem. All cell sums run serially in parcel order: results are bitwise independent of threads.
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "engine/coupling/DiffusionSmoothing.hpp"
+#include "engine/coupling/DragLaw.hpp"
+#include "engine/coupling/EmmsCorrection.hpp"
+#include "engine/coupling/ParcelDrag.hpp"
+#include "engine/coupling/VoidageMapping.hpp"
+#include "engine/dem/ParcelArrays.hpp"
+#include "engine/gas/CellFields.hpp"
+#include "engine/graph/CaseParams.hpp"
+#include "mesh/CellClusters.hpp"
+#include "mesh/PointLocator.hpp"
+
+namespace cgdem::coupling {
+
+enum class Smoothing { None, CellClusters, Diffusion };
+
+struct CouplingSettings {
+    std::string drag = "gidaspow";
+    std::string dragCorrection = "none";
+    VoidageModel voidage = VoidageModel::Centroid;
+    Smoothing smoothing = Smoothing::None;
+    mesh::ClusterTarget clusterTarget = mesh::ClusterCellCount{8};
+    double bandwidth = 0.0;            // diffusion [m]
+    double minVoidage = 0.35;
+    double gasDensity = 1.184;         // [kg/m³]
+    double gasViscosity = 1.855e-5;    // [Pa s]
+    Vec3 gravity{0.0, 0.0, -9.81};
+    DragScaling dragScaling = DragScaling::Cubic;
+    bool implicitDrag = true;          // parcel-side implicit drag (ParcelDrag.hpp)
+    bool pressureGradientForce = true; // Model A: −V_p ∇p on every parcel
+    CouplingParams correctionSource;   // bands / table file of drag_correction = "table"
+
+    // Validated settings of a case with [gas] and [particles].
+    static CouplingSettings fromParams(const CaseParams& params);
+};
+
+// What the coupling reads of the gas: interstitial cell velocity and the gradient of the solved pressure
+// p_rgh = p − ρ_g g·x (∇p = ∇p_rgh + ρ_g g); either may be null (gas at rest, no pressure force).
+struct GasFields {
+    const gas::VectorField* velocity = nullptr;
+    const gas::VectorField* pressureGradientRgh = nullptr;
+};
+
+class CouplingSystem {
+public:
+    CouplingSystem(CouplingSettings settings, std::shared_ptr<const mesh::Mesh> mesh,
+                   const mesh::PointLocator& locator, const std::filesystem::path& caseDir = {});
+
+    const CouplingSettings& settings() const { return settings_; }
+    const mesh::Mesh& mesh() const { return *mesh_; }
+
+    // --- voidage
+    void mapVoidage(const dem::ParcelArrays& parcels);
+    void smooth();            // no-op for Smoothing::None
+    void finishVoidage();     // ε = 1 − S/V, clamped at ε_min
+    // --- forces; `nonFluidForce[i]` = F_other without the pressure-gradient force (contacts, gravity) [N]
+    void correct(const dem::ParcelArrays& parcels, const GasFields& gas);   // only with a correction
+    void computeDrag(const dem::ParcelArrays& parcels, const std::vector<Vec3>& nonFluidForce, const GasFields& gas,
+                     double dt);
+    void exchange(std::size_t nParcels, const std::vector<std::int32_t>& cells);
+    // The held fluid force per parcel (drag + pressure gradient) [N].
+    void writeFluidForce(std::vector<Vec3>& fluidForce) const;
+
+    // --- results
+    const std::vector<double>& solids() const { return solids_; }                  // S_k before clamping [m³]
+    const std::vector<double>& voidage() const { return voidage_; }                // ε_k as used
+    const std::vector<double>& exchangeCoefficient() const { return cellCoefficient_; }   // K_k [kg/(m³ s)]
+    const std::vector<Vec3>& exchangeSource() const { return cellSource_; }               // S_k [N/m³]
+    const std::vector<Vec3>& dragForce() const { return dragForce_; }             // per parcel [N]
+    const std::vector<Vec3>& pressureForce() const { return pressureForce_; }     // per parcel [N]
+    const std::vector<double>& parcelCoefficient() const { return parcelCoefficient_; }   // K'_i [kg/s]
+    const std::vector<double>& correctionFactor() const { return correction_; }   // H_d per parcel (or empty)
+    const mesh::CellClusters* clusters() const { return clusters_ ? &*clusters_ : nullptr; }
+    const EmmsCorrection* emms() const { return emms_.get(); }
+    const DragLaw& dragLaw() const { return *drag_; }
+    long long clampedCells() const { return clampedCells_; }       // last finishVoidage
+    long long clampedCellsTotal() const { return clampedTotal_; }  // over the run
+    long long spreadCells() const { return spreadCells_; }
+    double minVoidageSeen() const { return minVoidageSeen_; }      // smallest ε before clamping, over the run
+
+    // K_i of one parcel (before the implicit factor) at voidage eps and slip |u − v| [kg/s].
+    double parcelCoefficientAt(double eps, double slip, double primaryDiameter, double scaleFactor, double hd = 1.0) const;
+
+private:
+    CouplingSettings settings_;
+    std::shared_ptr<const mesh::Mesh> mesh_;
+    const mesh::PointLocator& locator_;
+    std::unique_ptr<DragLaw> drag_;
+    std::unique_ptr<EmmsCorrection> emms_;
+    std::optional<mesh::CellClusters> clusters_;
+    std::unique_ptr<DiffusionSmoothing> diffusion_;
+    std::vector<double> solids_, voidage_, cellCoefficient_;
+    std::vector<Vec3> cellSource_;
+    std::vector<double> correction_, parcelCoefficient_;
+    std::vector<Vec3> dragForce_, pressureForce_, gasSource_;
+    long long clampedCells_ = 0, clampedTotal_ = 0, spreadCells_ = 0;
+    double minVoidageSeen_ = 1.0;
+};
+
+} // namespace cgdem::coupling

@@ -1,0 +1,113 @@
+// A single parcel settling in a large quiescent box (VALIDATION.md §3): the coupling's drag and
+// pressure-gradient (buoyancy) force, held over each coupling step as the DEM holds it, must bring the parcel
+// to the Schiller–Naumann terminal velocity solved here from (ρp − ρg) V g = 3π μ d v (1 + 0.15 Re^0.687):
+// at Re ≈ 0.1, 10 and 500 within 1 %, explicit at Δt = τ_p / 20 and implicit at Δt = 10 τ_p (stable,
+// monotone in the Stokes regime, bounded above it). Coarse-graining invariance: parcels of l = 1…5 (W = l³) settle at the particle's velocity.
+#include <gtest/gtest.h>
+
+#include "CouplingTestSupport.hpp"
+
+using namespace cgdem;
+using namespace cgdem::coupling;
+
+namespace {
+constexpr double rhoP = 2500.0, rhoG = 1.184, mu = 1.855e-5, g = 9.81;
+
+double schillerNaumannTerminal(double d) {
+    const double weight = (rhoP - rhoG) * M_PI / 6 * d * d * d * g;
+    double lo = 0.0, hi = 100.0;
+    for (int k = 0; k < 200; ++k) {
+        const double v = 0.5 * (lo + hi), re = rhoG * d * v / mu;
+        (3 * M_PI * mu * d * v * (1 + 0.15 * std::pow(re, 0.687)) > weight ? hi : lo) = v;
+    }
+    return 0.5 * (lo + hi);
+}
+
+double diameterForReynolds(double target) {
+    double lo = 1e-6, hi = 1e-2;
+    for (int k = 0; k < 200; ++k) {
+        const double d = std::sqrt(lo * hi);
+        (rhoG * d * schillerNaumannTerminal(d) / mu > target ? hi : lo) = d;
+    }
+    return std::sqrt(lo * hi);
+}
+
+struct Settling {
+    std::vector<double> speeds;   // |v| after each coupling step
+    bool finite = true;
+};
+
+// Steps the parcel as the DEM would between coupling steps: the held fluid force and gravity, constant.
+Settling settle(double d0, double l, double dt, int steps, bool implicit) {
+    CouplingSettings settings;
+    settings.drag = "wen_yu";
+    settings.implicitDrag = implicit;
+    settings.gasDensity = rhoG;
+    settings.gasViscosity = mu;
+    settings.gravity = mesh::Vec3(0, 0, -g);
+    test::Rig rig(test::box(mesh::Vec3::Zero(), mesh::Vec3::Constant(0.3), {3, 3, 3}), settings);
+    dem::ParcelArrays parcels(false);
+    test::addParcel(parcels, mesh::Vec3::Constant(0.15), d0, l, rhoP);
+    rig.locate(parcels);
+    rig.coupling.mapVoidage(parcels);
+    rig.coupling.finishVoidage();
+    gas::VectorField still = gas::VectorField::Zero(rig.mesh->nCells(), 3);   // u = 0, ∇p_rgh = 0
+    const GasFields gas{&still, &still};
+    const mesh::Vec3 weight = parcels.mass[0] * settings.gravity;
+    std::vector<mesh::Vec3> other{weight}, fluid;
+    Settling out;
+    for (int k = 0; k < steps; ++k) {
+        rig.coupling.computeDrag(parcels, other, gas, dt);
+        rig.coupling.writeFluidForce(fluid);
+        parcels.velocity[0] += dt * (weight + fluid[0]) / parcels.mass[0];
+        out.finite = out.finite && parcels.velocity[0].allFinite();
+        out.speeds.push_back(parcels.velocity[0].norm());
+    }
+    return out;
+}
+
+double stokesTime(double d) { return rhoP * d * d / (18 * mu); }
+} // namespace
+
+TEST(CouplingTerminalVelocity, SchillerNaumannExplicitAndImplicit) {
+    for (double re : {0.1, 10.0, 500.0}) {
+        const double d = diameterForReynolds(re), vt = schillerNaumannTerminal(d);
+        // τ_p at the terminal slip (the drag coefficient is larger there than in Stokes flow).
+        const double tau = stokesTime(d) / (1 + 0.15 * std::pow(re, 0.687));
+        const Settling explicitRun = settle(d, 1.0, tau / 20, 20 * 30, false);
+        const Settling implicitRun = settle(d, 1.0, 10 * tau, 60, true);
+        ASSERT_TRUE(explicitRun.finite && implicitRun.finite);
+        std::printf("Re_t %.3g: d %.4g m, v_t %.5g m/s, explicit %.5g, implicit (dt = 10 tau_p) %.5g\n", re, d, vt,
+                    explicitRun.speeds.back(), implicitRun.speeds.back());
+        EXPECT_NEAR(explicitRun.speeds.back(), vt, 0.01 * vt) << "Re " << re;
+        EXPECT_NEAR(implicitRun.speeds.back(), vt, 0.01 * vt) << "Re " << re;
+        // Monotone where the drag is near-linear in the slip (Stokes); at Re 10 and 500 the coefficient is
+        // lagged by one step (K at the old slip) and the first step overshoots, then converges: bounded.
+        if (re > 1.0) {
+            for (double v : implicitRun.speeds) ASSERT_LT(v, 10.0 * vt);
+            continue;
+        }
+        for (std::size_t k = 1; k < implicitRun.speeds.size(); ++k) {
+            ASSERT_GE(implicitRun.speeds[k], implicitRun.speeds[k - 1] - 1e-12 * vt) << "not monotone at step " << k;
+            ASSERT_LE(implicitRun.speeds[k], vt * (1 + 1e-6)) << "overshoot at step " << k;
+        }
+    }
+}
+
+TEST(CouplingTerminalVelocity, ExplicitDragAtTenRelaxationTimesIsWhatImplicitFixes) {
+    // The check has teeth: the explicit form at Δt = 10 τ_p oscillates with growing amplitude.
+    const double d = diameterForReynolds(0.1), tau = stokesTime(d);
+    const Settling run = settle(d, 1.0, 10 * tau, 20, false);
+    const double vt = schillerNaumannTerminal(d);
+    EXPECT_TRUE(!run.finite || std::abs(run.speeds.back() - vt) > vt);
+}
+
+TEST(CouplingTerminalVelocity, CoarseGrainingInvariance) {
+    const double d0 = diameterForReynolds(10.0), vt = schillerNaumannTerminal(d0);
+    const double tau = stokesTime(d0) / (1 + 0.15 * std::pow(10.0, 0.687));
+    for (double l : {1.0, 2.0, 3.0, 4.0, 5.0}) {
+        const Settling run = settle(d0, l, tau / 10, 300, true);
+        std::printf("l = %g: v = %.6g m/s (particle %.6g)\n", l, run.speeds.back(), vt);
+        EXPECT_NEAR(run.speeds.back(), vt, 0.01 * vt) << "l = " << l;
+    }
+}
