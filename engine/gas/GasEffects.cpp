@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "engine/gas/GasSolver.hpp"
+#include "engine/graph/CheckpointStream.hpp"
 #include "engine/graph/Effect.hpp"
 #include "engine/graph/SimulationState.hpp"
 #include "mesh/InputError.hpp"
@@ -60,6 +61,23 @@ std::vector<graph::Task> makeGasTasks(const CaseParams& params, graph::Simulatio
     };
     state.summaryValues["gas.max_velocity_m_s"] = [&run] { return run.solver.state().velocity.rowwise().norm().maxCoeff(); };
     state.memory.push_back({"gas", [&run] { return run.solver.memoryBytes(); }});
+    // The solver's fields and the run statistics the summary reports (so that a restarted run's summary
+    // matches the uninterrupted one); the published output copies are refreshed from the solver.
+    state.checkpointSections.push_back(
+        {"gas.solver",
+         [&run](std::ostream& out) {
+             run.solver.saveCheckpoint(out);
+             graph::checkpoint::write(out, run.worstImbalance);
+             graph::checkpoint::write<std::int64_t>(out, run.pressureIterations);
+             graph::checkpoint::write<std::int64_t>(out, run.steps);
+         },
+         [&run](std::istream& in) {
+             run.solver.loadCheckpoint(in);
+             run.worstImbalance = graph::checkpoint::read<double>(in);
+             run.pressureIterations = static_cast<long>(graph::checkpoint::read<std::int64_t>(in));
+             run.steps = static_cast<long>(graph::checkpoint::read<std::int64_t>(in));
+             run.publish();
+         }});
 
     graph::Task step;
     step.name = "gas.piso_step";

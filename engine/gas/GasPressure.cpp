@@ -8,7 +8,9 @@
 // depend on the time step and no checkerboard grows at small dt.
 #include <algorithm>
 #include <cmath>
+#include <memory>
 
+#include "engine/gas/BlockIncompleteCholesky.hpp"
 #include "engine/gas/ConjugateGradient.hpp"
 #include "engine/gas/DeterministicSum.hpp"
 #include "engine/gas/GasSolver.hpp"
@@ -107,7 +109,11 @@ void GasSolver::correctPressure(double dt, const TimeWeights& weights, GasStepRe
     // consistent because the boundary fluxes are fixed and balance d(eps)/dt).
     if (!boundary_.hasPressureOutlet()) pressureEquation_.diagonal[0] *= 2.0;
 
-    const JacobiPreconditioner preconditioner(pressureEquation_);
+    std::unique_ptr<Preconditioner> preconditioner;
+    if (settings_.pressurePreconditioner == PressurePreconditioner::BlockIncompleteCholesky)
+        preconditioner = std::make_unique<BlockIncompleteCholesky>(pressureEquation_);
+    else
+        preconditioner = std::make_unique<JacobiPreconditioner>(pressureEquation_);
     ScalarField rhs(nCells);
     const ScalarField previousPressure = state_.pressure;
     for (int nonOrthogonal = 0; nonOrthogonal <= settings_.nonOrthogonalCorrectors; ++nonOrthogonal) {
@@ -135,7 +141,7 @@ void GasSolver::correctPressure(double dt, const TimeWeights& weights, GasStepRe
             }
             rhs[c] = sum;
         });
-        const SolveResult result = solveConjugateGradient(pressureEquation_, rhs, state_.pressure, preconditioner,
+        const SolveResult result = solveConjugateGradient(pressureEquation_, rhs, state_.pressure, *preconditioner,
                                                           settings_.pressureSolver);
         report.pressureIterations += result.iterations;
         ++report.pressureSolves;

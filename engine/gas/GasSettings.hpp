@@ -16,6 +16,9 @@ enum class MomentumModel { A, B };
 enum class ConvectionScheme { Upwind, VanLeer };
 // Implicit Euler or second-order backward differences (BDF2; the first step is Euler).
 enum class TimeScheme { Euler, Bdf2 };
+// Preconditioner of the pressure CG: diagonal scaling, or block diagonal incomplete Cholesky
+// (BlockIncompleteCholesky.hpp), chosen by measurement in tests/bench/bench_gas_step.cpp.
+enum class PressurePreconditioner { Jacobi, BlockIncompleteCholesky };
 
 struct GasSettings {
     double density = 1.184;           // [kg/m3]
@@ -31,6 +34,7 @@ struct GasSettings {
     double pressureRelaxation = 1.0;
     bool momentumPredictor = true;
     SolverControl pressureSolver{1e-10, 5000};
+    PressurePreconditioner pressurePreconditioner = PressurePreconditioner::BlockIncompleteCholesky;
     SolverControl momentumSolver{1e-9, 500};
 
     // From the case's [gas] section; throws InputError for choices this solver does not provide.

@@ -7,6 +7,7 @@
 // weighted by eps and the transient correction of the face flux (OpenFOAM's ddtCorr), and SIMPLE-style
 // outer iterations with relaxation as an option. Gravity is absorbed in p_rgh = p - rho g . x.
 #include <functional>
+#include <iosfwd>
 #include <memory>
 
 #include "engine/gas/CellMatrix.hpp"
@@ -57,6 +58,12 @@ public:
     // Mass imbalance of each cell in the last step [m3/s]: sum of outward fluxes + V d(eps)/dt.
     const ScalarField& lastImbalance() const { return imbalance_; }
     std::size_t memoryBytes() const;
+
+    // Everything a bitwise-identical continuation needs (GasState, the fixed-flux boundary pressure):
+    // written by saveCheckpoint, restored by loadCheckpoint on a solver built from the same mesh and
+    // settings. loadCheckpoint throws std::runtime_error on a field whose length does not match the mesh.
+    void saveCheckpoint(std::ostream& out) const;
+    void loadCheckpoint(std::istream& in);
 
 private:
     struct TimeWeights { double current = 1.0, old = 1.0, oldOld = 0.0; };
