@@ -98,6 +98,7 @@ RunResult runCase(const CaseParams& caseParams, const RunOptions& options) {
     const graph::TimeStepping& stepping = simulation.stepping();
     logger->info("coupling step {:.6g} s, DEM step {:.6g} s ({} sub-steps)", stepping.couplingDt, stepping.demDt, stepping.demSubsteps);
     for (const auto* effect : simulation.scene().effects) logger->info("effect {} ({})", effect->name, graph::phaseName(effect->phase));
+    for (const auto& [name, contents] : state.outputFiles) writeFileAtomically(result.outDir / name, contents());
 
     // Probes and statistics; their state joins the checkpoint after the subsystems' sections.
     const ProbeSampler sampler(params, state);

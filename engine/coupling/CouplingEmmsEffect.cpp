@@ -10,6 +10,9 @@ namespace {
 std::vector<graph::Task> makeTasks(const CaseParams& params, graph::SimulationState& state) {
     CouplingSystem& coupling = couplingSystemOf(params, state);
     dem::DemSystem& dem = dem::demSystemOf(params, state);
+    // The H_d the run actually uses, tabulated over voidage and Reynolds number, for the output folder.
+    if (const EmmsCorrection* emms = coupling.emms())
+        state.outputFiles["emms_table.csv"] = [emms] { return correctionTableCsv(*emms); };
     graph::Task task;
     task.name = "coupling.emms";
     task.reads = {"coupling.voidage", "gas.velocity", "dem.cells"};

@@ -42,6 +42,10 @@ struct SimulationState {
     std::vector<OutputField> parcelFields;
     std::function<std::span<const double>()> parcelPositions;   // 3 per parcel; empty without parcels
 
+    // Files a subsystem wants in the output folder once, at the start of a run (e.g. the EMMS H_d table
+    // actually used), by file name; the runner writes them atomically.
+    std::map<std::string, std::function<std::string()>> outputFiles;
+
     // Scalars for summary.json and the log by dotted key ("parcels", "conservation.parcels_lost", ...).
     std::map<std::string, std::function<double()>> summaryValues;
     std::map<std::string, std::function<long long()>> summaryCounts;   // integers (parcel counts, ...)

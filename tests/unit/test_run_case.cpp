@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include <nlohmann/json.hpp>
 #include <vtkPointData.h>
@@ -203,4 +204,36 @@ TEST(RunCase, StudyOfThreeRealVariantsWritesTableAndPlot) {
     // Each variant is a complete run of its own.
     for (const char* variant : {"scale_factor-1", "scale_factor-1.5", "scale_factor-2"})
         EXPECT_TRUE(std::filesystem::exists(out / variant / "summary.json")) << variant;
+}
+
+TEST(RunCase, CoupledRunWithEmmsWritesTheCorrectionTable) {
+    const auto dir = writeTinyCase();
+    const auto out = dir / "emms";
+    std::string log;
+    ASSERT_EQ(run("run " + dir.string() + " --quiet --end 0.004 --set gas.dt=1e-3 --set coupling.drag_correction=zhang2010 --out " +
+                      out.string(), &log), 0) << log;
+    std::ifstream csv(out / "emms_table.csv");
+    ASSERT_TRUE(csv) << "the H_d actually used belongs in the output folder";
+    std::string header, line;
+    std::getline(csv, header);
+    EXPECT_THAT(header, ::testing::StartsWith("voidage,"));
+    int rows = 0, corrected = 0;
+    while (std::getline(csv, line)) {
+        std::stringstream fields(line);
+        std::string cell;
+        std::getline(fields, cell, ',');
+        while (std::getline(fields, cell, ',')) {
+            const double hd = std::stod(cell);
+            EXPECT_GT(hd, 0.0);
+            EXPECT_LE(hd, 1.0);
+            corrected += hd < 1.0;
+        }
+        ++rows;
+    }
+    EXPECT_GT(rows, 10);
+    EXPECT_GT(corrected, 0) << "zhang2010 reduces the drag somewhere in its voidage bands";
+    nlohmann::json summary;
+    std::ifstream(out / "summary.json") >> summary;
+    for (const char* effect : {"coupling.emms", "coupling.drag", "coupling.voidage", "gas.piso", "dem"})
+        EXPECT_NE(std::find(summary["effects"].begin(), summary["effects"].end(), effect), summary["effects"].end()) << effect;
 }
