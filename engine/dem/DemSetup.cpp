@@ -5,6 +5,8 @@
 
 #include <fmt/format.h>
 
+#include "engine/dem/BedVoidage.hpp"
+#include "engine/dem/DemCheckpoint.hpp"
 #include "engine/dem/Filling.hpp"
 #include "mesh/InputError.hpp"
 #include "mesh/PointLocator.hpp"
@@ -65,6 +67,7 @@ DemSystem& demSystemOf(const CaseParams& params, graph::SimulationState& state) 
     if (state.mesh) fillFromParams(dem, params, *state.mesh);
     state.demDt = dem.settings().dt;
     state.memory.push_back({"parcels", [&dem] { return dem.memoryBytes(); }});
+    registerDemCheckpoint(state, dem);
 
     // Output: parcels_*.vtp columns. Diameters are derived, so they live in a buffer refreshed on demand.
     auto diameter = std::make_shared<std::vector<double>>();
@@ -99,6 +102,14 @@ DemSystem& demSystemOf(const CaseParams& params, graph::SimulationState& state) 
     summary["scale_factor"] = [&dem] { return dem.settings().coarseGraining.scaleFactor; };
     summary["health.max_overlap_rel"] = [&dem] { return dem.maxOverlapRelative(); };
     summary["dem.kinetic_energy_j"] = [&dem] { return dem.kineticEnergy(); };
+    // Sub-steps computed by this process (not checkpointed): a restarted run reports only its own part.
+    summary["dem.steps_in_process"] = [&dem] { return static_cast<double>(dem.stepsInProcess()); };
+    if (state.mesh) {
+        // The bed at the end of the run (engine/dem/BedVoidage.hpp): a pure-DEM settling case reports its packing.
+        std::shared_ptr<const mesh::Mesh> mesh = state.mesh;
+        summary["bed.settled_height_m"] = [&dem, mesh] { return measureBed(dem.parcels, *mesh).meanHeight; };
+        summary["bed.settled_voidage"] = [&dem, mesh] { return measureBed(dem.parcels, *mesh).voidage; };
+    }
     return dem;
 }
 

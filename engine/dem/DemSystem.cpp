@@ -374,6 +374,7 @@ void DemSystem::finish(double dt, long step) {
         },
         [](std::size_t a, std::size_t b) { return std::min(a, b); });
     ++steps_;
+    ++stepsInProcess_;
     if (bad < n)
         throw InstabilityError(fmt::format(
             "DEM step {} (sub-step {} of this run): parcel id {} has a non-finite position or velocity "

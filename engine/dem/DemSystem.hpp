@@ -109,8 +109,15 @@ public:
     void noteOverlap(double relative);                                  // walls report theirs
     double kineticEnergy() const;      // translational + rotational [J]
     long stepsDone() const { return steps_; }
+    long stepsInProcess() const { return stepsInProcess_; }   // not checkpointed: tells a restart apart
     std::size_t memoryBytes() const;
     std::size_t bytesPerParcel() const;   // parcel columns + neighbour/pair arrays per parcel, at current size
+
+    // Everything a bitwise-identical continuation needs (engine/dem/DemCheckpoint.cpp): parcel columns, held
+    // fluid and wall forces, counters, the next id, the neighbour list with its reference positions and the
+    // ids it was built with, every pair column (springs included), the step and sort counters.
+    void saveCheckpoint(std::ostream& out) const;
+    void loadCheckpoint(std::istream& in);
 
 private:
     void transferHistory(const std::vector<std::uint64_t>& oldKeys, const Pairs& old);
@@ -125,6 +132,7 @@ private:
     bool forcesCurrent_ = false;
     double maxOverlapRelative_ = 0.0;
     long steps_ = 0;
+    long stepsInProcess_ = 0;
     long rebuildsSinceSort_ = 0;
     ParcelId nextId_ = 0;
     std::vector<ParcelId> oldIds_;   // ids at the last build: keys of the current pair list

@@ -6,6 +6,7 @@
 // thread count. Built in parallel with oneTBB; the result does not depend on the thread count.
 #include <cstddef>
 #include <cstdint>
+#include <iosfwd>
 #include <vector>
 
 #include "engine/dem/ParcelArrays.hpp"
@@ -24,6 +25,10 @@ public:
 
     std::size_t pairCount() const { return first.size(); }
     std::size_t memoryBytes() const;
+    // The whole list with its reference positions (checkpoints): a restart continues with the same pairs in
+    // the same order and rebuilds exactly when the uninterrupted run does.
+    void saveCheckpoint(std::ostream& out) const;
+    void loadCheckpoint(std::istream& in, std::size_t parcelCount);
 
     std::vector<std::uint32_t> first, second;    // pair p joins parcels first[p] < second[p]
     std::vector<std::uint32_t> firstOffsets;     // pairs of parcel i as first: [firstOffsets[i], firstOffsets[i+1])

@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include "engine/dem/ColumnStream.hpp"
+
 namespace cgdem::dem {
 
 namespace {
@@ -79,6 +81,20 @@ std::size_t ParcelArrays::bytesPerParcel() const {
     std::size_t bytes = 0;
     forEachColumn(*this, [&](const auto& column) { bytes += sizeof(column[0]); });
     return bytes;
+}
+
+void ParcelArrays::saveCheckpoint(std::ostream& out) const {
+    graph::checkpoint::write<std::uint8_t>(out, rotation ? 1 : 0);
+    graph::checkpoint::write<std::uint64_t>(out, size());
+    forEachColumn(*this, [&](const auto& column) { column::write(out, column); });
+}
+
+void ParcelArrays::loadCheckpoint(std::istream& in) {
+    const bool savedRotation = graph::checkpoint::read<std::uint8_t>(in) != 0;
+    if (savedRotation != rotation)
+        throw std::runtime_error(fmt::format("parcels saved with rotation {}, this case has rotation {}", savedRotation, rotation));
+    const auto n = static_cast<std::size_t>(graph::checkpoint::read<std::uint64_t>(in));
+    forEachColumn(*this, [&](auto& column) { column::readSized(in, column, n, "parcels"); });
 }
 
 } // namespace cgdem::dem

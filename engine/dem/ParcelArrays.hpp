@@ -7,6 +7,7 @@
 // (PHYSICS.md §5); mass and inertia are the parcel's own (mass = rho pi (l d0)^3 / 6).
 #include <cstddef>
 #include <cstdint>
+#include <iosfwd>
 #include <vector>
 
 #include <Eigen/Core>
@@ -52,6 +53,11 @@ struct ParcelArrays {
     // Heap bytes of the allocated columns and their per-parcel cost (capacity, not only size).
     std::size_t memoryBytes() const;
     std::size_t bytesPerParcel() const;   // sum of column element sizes: what one more parcel costs
+
+    // Every column, bit for bit (checkpoints). Loading refuses a rotation flag or column lengths that
+    // differ from what was saved (std::runtime_error).
+    void saveCheckpoint(std::ostream& out) const;
+    void loadCheckpoint(std::istream& in);
 };
 
 } // namespace cgdem::dem

@@ -39,6 +39,9 @@ public:
     const mesh::WallSurface& surface() const { return *surface_; }
     int contactsOf(std::size_t parcel) const { return slotCount_[parcel]; }
     std::size_t memoryBytes() const;
+    // Candidates and history slots (checkpoints; the parcels must be loaded first).
+    void saveCheckpoint(std::ostream& out) const;
+    void loadCheckpoint(std::istream& in);
 
 private:
     struct Candidate {

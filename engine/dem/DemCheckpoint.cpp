@@ -1,0 +1,161 @@
+#include "engine/dem/DemCheckpoint.hpp"
+
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "engine/dem/ColumnStream.hpp"
+#include "engine/dem/WallContacts.hpp"
+
+namespace cgdem::dem {
+
+namespace ck = graph::checkpoint;
+
+namespace {
+// Bumped whenever the layout below changes; io/Checkpoint's file version covers only the framing.
+constexpr std::uint32_t kDemSectionLayout = 1;
+
+// A column that is either unused (empty) or one entry per parcel / pair.
+template <class T>
+void readOptional(std::istream& in, std::vector<T>& values, std::size_t expected, const char* what) {
+    column::read(in, values);
+    if (!values.empty() && values.size() != expected)
+        throw std::runtime_error(fmt::format("DEM column '{}' holds {} entries, expected 0 or {}", what, values.size(), expected));
+}
+} // namespace
+
+void NeighbourList::saveCheckpoint(std::ostream& out) const {
+    ck::write<std::uint8_t>(out, valid_ ? 1 : 0);
+    ck::write<std::int64_t>(out, builds);
+    ck::write(out, skin);
+    column::write(out, first);
+    column::write(out, second);
+    column::write(out, firstOffsets);
+    column::write(out, secondOffsets);
+    column::write(out, secondPairs);
+    column::write(out, referencePosition_);
+}
+
+void NeighbourList::loadCheckpoint(std::istream& in, std::size_t parcelCount) {
+    valid_ = ck::read<std::uint8_t>(in) != 0;
+    builds = static_cast<long>(ck::read<std::int64_t>(in));
+    skin = ck::read<double>(in);
+    column::read(in, first);
+    column::readSized(in, second, first.size(), "neighbours.second");
+    readOptional(in, firstOffsets, parcelCount + 1, "neighbours.first_offsets");
+    readOptional(in, secondOffsets, parcelCount + 1, "neighbours.second_offsets");
+    column::readSized(in, secondPairs, first.size(), "neighbours.second_pairs");
+    column::read(in, referencePosition_);
+    for (const std::uint32_t i : first) if (i >= parcelCount) throw std::runtime_error("neighbour list names a parcel beyond the count");
+    for (const std::uint32_t j : second) if (j >= parcelCount) throw std::runtime_error("neighbour list names a parcel beyond the count");
+    for (const std::uint32_t p : secondPairs) if (p >= first.size()) throw std::runtime_error("neighbour list names a pair beyond the count");
+    if (valid_ && (firstOffsets.size() != parcelCount + 1 || referencePosition_.size() != parcelCount))
+        throw std::runtime_error("a valid neighbour list of another parcel count");
+}
+
+void DemSystem::saveCheckpoint(std::ostream& out) const {
+    ck::write(out, kDemSectionLayout);
+    parcels.saveCheckpoint(out);
+    column::write(out, fluidForce);
+    column::write(out, wallForce);
+    column::write(out, wallTorque);
+    ck::write(out, counters);
+    ck::write<std::int64_t>(out, nextId_);
+    ck::write<std::int64_t>(out, steps_);
+    ck::write<std::int64_t>(out, rebuildsSinceSort_);
+    ck::write<std::uint8_t>(out, forcesCurrent_ ? 1 : 0);
+    ck::write(out, maxOverlapRelative_);
+    column::write(out, oldIds_);
+    neighbours.saveCheckpoint(out);
+    column::write(out, pairs.tangentialSpring);
+    column::write(out, pairs.rollingSpring);
+    column::write(out, pairs.force);
+    column::write(out, pairs.torqueFirst);
+    column::write(out, pairs.torqueSecond);
+    column::write(out, pairs.normal);
+    column::write(out, pairs.normalForce);
+    column::write(out, pairs.normalStiffness);
+    column::write(out, pairs.rollingTorque);
+}
+
+void DemSystem::loadCheckpoint(std::istream& in) {
+    const auto layout = ck::read<std::uint32_t>(in);
+    if (layout != kDemSectionLayout)
+        throw std::runtime_error(fmt::format("DEM section layout {}, this cgdem reads layout {}", layout, kDemSectionLayout));
+    parcels.loadCheckpoint(in);
+    const std::size_t n = parcels.size();
+    readOptional(in, fluidForce, n, "fluid_force");
+    readOptional(in, wallForce, n, "wall_force");
+    readOptional(in, wallTorque, n, "wall_torque");
+    counters = ck::read<DemCounters>(in);
+    nextId_ = ck::read<std::int64_t>(in);
+    steps_ = static_cast<long>(ck::read<std::int64_t>(in));
+    rebuildsSinceSort_ = static_cast<long>(ck::read<std::int64_t>(in));
+    forcesCurrent_ = ck::read<std::uint8_t>(in) != 0;
+    maxOverlapRelative_ = ck::read<double>(in);
+    column::read(in, oldIds_);
+    neighbours.loadCheckpoint(in, n);
+    const std::size_t nPairs = neighbours.pairCount();
+    readOptional(in, pairs.tangentialSpring, nPairs, "pairs.tangential_spring");
+    readOptional(in, pairs.rollingSpring, nPairs, "pairs.rolling_spring");
+    readOptional(in, pairs.force, nPairs, "pairs.force");
+    readOptional(in, pairs.torqueFirst, nPairs, "pairs.torque_first");
+    readOptional(in, pairs.torqueSecond, nPairs, "pairs.torque_second");
+    readOptional(in, pairs.normal, nPairs, "pairs.normal");
+    readOptional(in, pairs.normalForce, nPairs, "pairs.normal_force");
+    readOptional(in, pairs.normalStiffness, nPairs, "pairs.normal_stiffness");
+    readOptional(in, pairs.rollingTorque, nPairs, "pairs.rolling_torque");
+    if (counters.inserted - counters.exited - counters.lost != static_cast<long long>(n))
+        throw std::runtime_error(fmt::format("DEM counters inserted {} - exited {} - lost {} do not balance {} parcels",
+                                             counters.inserted, counters.exited, counters.lost, n));
+}
+
+void WallContacts::saveCheckpoint(std::ostream& out) const {
+    ck::write<std::int64_t>(out, candidateBuild_);
+    column::write(out, candidateOffsets_);
+    column::write(out, candidates_);
+    column::write(out, slotCount_);
+    column::write(out, slotKey_);
+    column::write(out, slotNormal_);
+    column::write(out, slotSpring_);
+    column::write(out, slotRollingSpring_);
+}
+
+void WallContacts::loadCheckpoint(std::istream& in) {
+    const std::size_t n = dem_->parcels.size();
+    candidateBuild_ = static_cast<long>(ck::read<std::int64_t>(in));
+    readOptional(in, candidateOffsets_, n + 1, "walls.candidate_offsets");
+    column::read(in, candidates_);
+    if (!candidateOffsets_.empty() && candidateOffsets_.back() != candidates_.size())
+        throw std::runtime_error("wall candidate offsets do not match the candidate count");
+    for (const std::uint32_t t : candidates_)
+        if (t >= surface_->triangleVertices.size()) throw std::runtime_error("wall candidate names a triangle beyond the surface");
+    readOptional(in, slotCount_, n, "walls.slot_count");
+    readOptional(in, slotKey_, n * kSlots, "walls.slot_key");
+    readOptional(in, slotNormal_, n * kSlots, "walls.slot_normal");
+    readOptional(in, slotSpring_, n * kSlots, "walls.slot_spring");
+    readOptional(in, slotRollingSpring_, n * kSlots, "walls.slot_rolling_spring");
+}
+
+void registerDemCheckpoint(graph::SimulationState& state, DemSystem& dem) {
+    graph::SimulationState* owner = &state;
+    state.checkpointSections.push_back(
+        {"dem",
+         [owner, &dem](std::ostream& out) {
+             dem.saveCheckpoint(out);
+             const WallContacts* walls = owner->find<WallContacts>();
+             ck::write<std::uint8_t>(out, walls ? 1 : 0);
+             if (walls) walls->saveCheckpoint(out);
+         },
+         [owner, &dem](std::istream& in) {
+             dem.loadCheckpoint(in);
+             WallContacts* walls = owner->find<WallContacts>();
+             const bool savedWalls = ck::read<std::uint8_t>(in) != 0;
+             if (savedWalls != (walls != nullptr))
+                 throw std::runtime_error(savedWalls ? "the checkpoint has wall contacts, this scene has no walls"
+                                                     : "this scene has walls, the checkpoint has no wall contacts");
+             if (walls) walls->loadCheckpoint(in);
+         }});
+}
+
+} // namespace cgdem::dem
