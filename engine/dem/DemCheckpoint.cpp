@@ -57,6 +57,7 @@ void DemSystem::saveCheckpoint(std::ostream& out) const {
     ck::write(out, kDemSectionLayout);
     parcels.saveCheckpoint(out);
     column::write(out, fluidForce);
+    column::write(out, wallParcels);
     column::write(out, wallForce);
     column::write(out, wallTorque);
     ck::write(out, counters);
@@ -85,8 +86,12 @@ void DemSystem::loadCheckpoint(std::istream& in) {
     parcels.loadCheckpoint(in);
     const std::size_t n = parcels.size();
     readOptional(in, fluidForce, n, "fluid_force");
-    readOptional(in, wallForce, n, "wall_force");
-    readOptional(in, wallTorque, n, "wall_torque");
+    column::read(in, wallParcels);
+    for (std::size_t k = 0; k < wallParcels.size(); ++k)
+        if (wallParcels[k] >= n || (k > 0 && wallParcels[k] <= wallParcels[k - 1]))
+            throw std::runtime_error("the near-wall parcel list is not increasing within the parcel count");
+    readOptional(in, wallForce, wallParcels.size(), "wall_force");
+    readOptional(in, wallTorque, wallParcels.size(), "wall_torque");
     counters = ck::read<DemCounters>(in);
     nextId_ = ck::read<std::int64_t>(in);
     steps_ = static_cast<long>(ck::read<std::int64_t>(in));
@@ -112,6 +117,7 @@ void DemSystem::loadCheckpoint(std::istream& in) {
 
 void WallContacts::saveCheckpoint(std::ostream& out) const {
     ck::write<std::int64_t>(out, candidateBuild_);
+    column::write(out, nearIds_);
     column::write(out, candidateOffsets_);
     column::write(out, candidates_);
     column::write(out, slotCount_);
@@ -122,8 +128,9 @@ void WallContacts::saveCheckpoint(std::ostream& out) const {
 }
 
 void WallContacts::loadCheckpoint(std::istream& in) {
-    const std::size_t n = dem_->parcels.size();
+    const std::size_t n = dem_->wallParcels.size();   // slots and candidates are per near-wall parcel
     candidateBuild_ = static_cast<long>(ck::read<std::int64_t>(in));
+    column::readSized(in, nearIds_, n, "walls.near_ids");
     readOptional(in, candidateOffsets_, n + 1, "walls.candidate_offsets");
     column::read(in, candidates_);
     if (!candidateOffsets_.empty() && candidateOffsets_.back() != candidates_.size())

@@ -103,14 +103,19 @@ void DemSystem::remove(const std::vector<char>& removeMask, bool exited) {
         fluidForce.resize(out);
     }
     (exited ? counters.exited : counters.lost) += removed;
-    if (!wallForce.empty()) wallForce.assign(parcels.size(), Vec3::Zero());
-    if (!wallTorque.empty()) wallTorque.assign(parcels.size(), Vec3::Zero());
+    clearWallForces();
     if (onReorder) {
         std::vector<std::size_t> order;
         for (std::size_t i = 0; i < keep.size(); ++i) if (keep[i]) order.push_back(i);
         onReorder(order);
     }
     neighbours.invalidate();   // indices changed; the history is keyed by ids and survives the rebuild
+}
+
+void DemSystem::clearWallForces() {
+    wallParcels.clear();
+    wallForce.clear();
+    wallTorque.clear();
 }
 
 double DemSystem::skinDistance() const {
@@ -211,8 +216,7 @@ void DemSystem::updateNeighbours() {
             std::vector<Vec3> copy = fluidForce;
             for (std::size_t k = 0; k < order.size(); ++k) fluidForce[k] = copy[order[k]];
         }
-        if (!wallForce.empty()) wallForce.assign(parcels.size(), Vec3::Zero());
-        if (!wallTorque.empty()) wallTorque.assign(parcels.size(), Vec3::Zero());
+        clearWallForces();
         if (onReorder) onReorder(order);
     }
     neighbours.build(parcels, skin);
@@ -305,10 +309,12 @@ void DemSystem::computeRolling(double dt) {
 void DemSystem::gather() {
     const bool rotation = parcels.rotation;
     const bool rolling = rolling_ != nullptr;
-    const bool walls = !wallForce.empty();
     const bool fluid = !fluidForce.empty();
     const Vec3 g = settings_.gravity;
     tbb::parallel_for(Range(0, parcels.size(), grain), [&](const Range& r) {
+        // The near-wall parcels of this chunk, walked along with i (wallParcels is increasing).
+        std::size_t wall = static_cast<std::size_t>(
+            std::lower_bound(wallParcels.begin(), wallParcels.end(), static_cast<std::uint32_t>(r.begin())) - wallParcels.begin());
         for (std::size_t i = r.begin(); i < r.end(); ++i) {
             // Fixed order: own pairs, reverse pairs (both in pair order), walls, body and fluid forces.
             Vec3 force = Vec3::Zero(), torque = Vec3::Zero();
@@ -323,9 +329,10 @@ void DemSystem::gather() {
                 if (rotation) torque += pairs.torqueSecond[p];
                 if (rolling) torque -= pairs.rollingTorque[p];
             }
-            if (walls) {
-                force += wallForce[i];
-                if (rotation) torque += wallTorque[i];
+            if (wall < wallParcels.size() && wallParcels[wall] == i) {
+                force += wallForce[wall];
+                if (rotation) torque += wallTorque[wall];
+                ++wall;
             }
             force += parcels.mass[i] * g;
             if (fluid) force += fluidForce[i];
@@ -410,7 +417,7 @@ std::size_t DemSystem::memoryBytes() const {
     return parcels.memoryBytes() + neighbours.memoryBytes() + bytes(pairs.tangentialSpring) +
            bytes(pairs.rollingSpring) + bytes(pairs.force) + bytes(pairs.torqueFirst) + bytes(pairs.torqueSecond) +
            bytes(pairs.normal) + bytes(pairs.normalForce) + bytes(pairs.normalStiffness) +
-           bytes(pairs.rollingTorque) + bytes(fluidForce) + bytes(wallForce) + bytes(wallTorque) + bytes(oldIds_);
+           bytes(pairs.rollingTorque) + bytes(fluidForce) + bytes(wallParcels) + bytes(wallForce) + bytes(wallTorque) + bytes(oldIds_);
 }
 
 std::size_t DemSystem::bytesPerParcel() const {

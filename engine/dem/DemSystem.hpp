@@ -70,9 +70,11 @@ public:
     void computeRolling(double dt);
     void gather();
     void finish(double dt, long step);
-    // Extra contact forces per parcel (walls): called between rolling and gather, adds into wallForce /
-    // wallTorque. Set by the wall subsystem; empty when there are no walls.
+    // Extra contact forces (walls): called between rolling and gather; fills wallForce / wallTorque for the
+    // parcels wallParcels (increasing indices: the parcels near a wall, sparse), gathered after the pairs.
+    // Set by the wall subsystem; empty when there are no walls. Cleared when parcels are renumbered.
     std::function<void(double dt)> wallContacts;
+    std::vector<std::uint32_t> wallParcels;
     std::vector<Vec3> wallForce, wallTorque;
     // Called with the new order when parcels are sorted or removed (new index k = old order[k]), so that
     // per-parcel state kept elsewhere (wall contact history) can follow.
@@ -120,6 +122,7 @@ public:
     void loadCheckpoint(std::istream& in);
 
 private:
+    void clearWallForces();
     void transferHistory(const std::vector<std::uint64_t>& oldKeys, const Pairs& old);
     void resizePairs(std::size_t n);
     std::uint64_t pairKey(std::size_t i, std::size_t j) const;

@@ -53,7 +53,8 @@ WallContacts::WallContacts(DemSystem& dem, std::shared_ptr<const mesh::WallSurfa
     }
     std::sort(edgeLookup_.begin(), edgeLookup_.end());
     dem.wallContacts = [this](double dt) { compute(dt); };
-    dem.onReorder = [this](const std::vector<std::size_t>& order) { reorder(order); };
+    // Sorting or removal renumbers the parcels: the near-wall list is rebuilt (slots follow by id).
+    dem.onReorder = [this](const std::vector<std::size_t>&) { candidateBuild_ = -1; };
 }
 
 std::int32_t WallContacts::edgeOf(mesh::Index a, mesh::Index b) const {
@@ -63,70 +64,119 @@ std::int32_t WallContacts::edgeOf(mesh::Index a, mesh::Index b) const {
     return (it != edgeLookup_.end() && it->first == key) ? it->second : -1;
 }
 
-void WallContacts::resizeSlots() {
-    const std::size_t n = dem_->parcels.size();
-    slotCount_.resize(n, 0);
-    slotKey_.resize(n * kSlots, -1);
-    slotNormal_.resize(n * kSlots, Vec3::Zero());
-    slotSpring_.resize(n * kSlots, Vec3::Zero());
-    if (dem_->rollingModel() && dem_->rollingModel()->needsHistory())
-        slotRollingSpring_.resize(n * kSlots, Vec3::Zero());
-}
-
-void WallContacts::reorder(const std::vector<std::size_t>& order) {
-    auto permute = [&](auto& column, std::size_t width) {
-        if (column.empty()) return;
-        auto copy = column;
-        column.resize(order.size() * width);
-        for (std::size_t k = 0; k < order.size(); ++k)
-            for (std::size_t s = 0; s < width; ++s) column[k * width + s] = copy[order[k] * width + s];
-    };
-    permute(slotCount_, 1);
-    permute(slotKey_, kSlots);
-    permute(slotNormal_, kSlots);
-    permute(slotSpring_, kSlots);
-    permute(slotRollingSpring_, kSlots);
-    candidateBuild_ = -1;
+int WallContacts::contactsOf(std::size_t parcel) const {
+    const auto& near = dem_->wallParcels;
+    const auto it = std::lower_bound(near.begin(), near.end(), static_cast<std::uint32_t>(parcel));
+    if (it == near.end() || *it != parcel || slotCount_.size() != near.size()) return 0;
+    return slotCount_[static_cast<std::size_t>(it - near.begin())];
 }
 
 void WallContacts::refreshCandidates() {
-    const auto& P = dem_->parcels;
+    auto& dem = *dem_;
+    const auto& P = dem.parcels;
+    const auto& S = *surface_;
     const std::size_t n = P.size();
-    const double skin = dem_->skinDistance();
-    std::vector<std::vector<mesh::Index>> found(n);
-    tbb::parallel_for(Range(0, n, grain), [&](const Range& r) {
-        for (std::size_t i = r.begin(); i < r.end(); ++i) surface_->query(P.position[i], P.radius[i] + skin, found[i]);
+    const double skin = dem.skinDistance();
+    // Fixed chunks of parcels, each collecting its near-wall parcels and their triangles (those closer than
+    // r + skin, not only with overlapping bounding boxes), concatenated in chunk order: deterministic.
+    const std::size_t chunks = (n + grain - 1) / grain;
+    struct Found {
+        std::vector<std::uint32_t> parcels, counts, triangles;
+    };
+    std::vector<Found> found(chunks);
+    tbb::parallel_for(std::size_t(0), chunks, [&](std::size_t c) {
+        Found& out = found[c];
+        std::vector<mesh::Index> hits;
+        for (std::size_t i = c * grain; i < std::min(n, (c + 1) * grain); ++i) {
+            const double reach = P.radius[i] + skin;
+            S.query(P.position[i], reach, hits);
+            std::uint32_t count = 0;
+            for (const mesh::Index t : hits) {
+                const auto& tv = S.triangleVertices[t];
+                const ClosestPoint q = closestPointOnTriangle(P.position[i], S.vertices[tv[0]], S.vertices[tv[1]], S.vertices[tv[2]]);
+                if ((q.point - P.position[i]).squaredNorm() >= reach * reach) continue;
+                out.triangles.push_back(static_cast<std::uint32_t>(t));
+                ++count;
+            }
+            if (count > 0) {
+                out.parcels.push_back(static_cast<std::uint32_t>(i));
+                out.counts.push_back(count);
+            }
+        }
     });
-    candidateOffsets_.assign(n + 1, 0);
-    for (std::size_t i = 0; i < n; ++i) candidateOffsets_[i + 1] = candidateOffsets_[i] + found[i].size();
-    candidates_.resize(candidateOffsets_[n]);
-    tbb::parallel_for(Range(0, n, grain), [&](const Range& r) {
-        for (std::size_t i = r.begin(); i < r.end(); ++i)
-            std::copy(found[i].begin(), found[i].end(), candidates_.begin() + candidateOffsets_[i]);
+    std::vector<std::size_t> nearStart(chunks + 1, 0), candidateStart(chunks + 1, 0);
+    for (std::size_t c = 0; c < chunks; ++c) {
+        nearStart[c + 1] = nearStart[c] + found[c].parcels.size();
+        candidateStart[c + 1] = candidateStart[c] + found[c].triangles.size();
+    }
+    const std::size_t nNear = nearStart[chunks];
+
+    // Old slots by parcel id (only parcels with contacts carry history; ids are unique).
+    const std::vector<ParcelId> oldIds = std::move(nearIds_);
+    const std::vector<std::uint8_t> oldCount = std::move(slotCount_);
+    const std::vector<std::int64_t> oldKey = std::move(slotKey_);
+    const std::vector<Vec3> oldNormal = std::move(slotNormal_), oldSpring = std::move(slotSpring_),
+                            oldRolling = std::move(slotRollingSpring_);
+    std::vector<std::size_t> carried;
+    for (std::size_t k = 0; k < oldCount.size(); ++k) if (oldCount[k] > 0) carried.push_back(k);
+    std::sort(carried.begin(), carried.end(), [&](std::size_t a, std::size_t b) { return oldIds[a] < oldIds[b]; });
+
+    const bool rollingHistory = dem.rollingModel() && dem.rollingModel()->needsHistory();
+    dem.wallParcels.resize(nNear);
+    nearIds_.resize(nNear);
+    candidateOffsets_.assign(nNear + 1, 0);
+    candidates_.resize(candidateStart[chunks]);
+    slotCount_.assign(nNear, 0);
+    slotKey_.assign(nNear * kSlots, -1);
+    slotNormal_.assign(nNear * kSlots, Vec3::Zero());
+    slotSpring_.assign(nNear * kSlots, Vec3::Zero());
+    slotRollingSpring_.assign(rollingHistory ? nNear * kSlots : 0, Vec3::Zero());
+    dem.wallForce.assign(nNear, Vec3::Zero());
+    dem.wallTorque.assign(P.rotation ? nNear : 0, Vec3::Zero());
+    tbb::parallel_for(std::size_t(0), chunks, [&](std::size_t c) {
+        const Found& in = found[c];
+        std::size_t offset = candidateStart[c];
+        std::copy(in.triangles.begin(), in.triangles.end(), candidates_.begin() + static_cast<std::ptrdiff_t>(offset));
+        for (std::size_t m = 0; m < in.parcels.size(); ++m) {
+            const std::size_t k = nearStart[c] + m;
+            const std::uint32_t i = in.parcels[m];
+            dem.wallParcels[k] = i;
+            nearIds_[k] = P.id[i];
+            offset += in.counts[m];
+            candidateOffsets_[k + 1] = static_cast<std::uint32_t>(offset);
+            auto it = std::lower_bound(carried.begin(), carried.end(), P.id[i],
+                                       [&](std::size_t q, ParcelId id) { return oldIds[q] < id; });
+            if (it == carried.end() || oldIds[*it] != P.id[i]) continue;
+            slotCount_[k] = oldCount[*it];
+            for (int s = 0; s < kSlots; ++s) {
+                slotKey_[k * kSlots + s] = oldKey[*it * kSlots + s];
+                slotNormal_[k * kSlots + s] = oldNormal[*it * kSlots + s];
+                slotSpring_[k * kSlots + s] = oldSpring[*it * kSlots + s];
+                if (rollingHistory) slotRollingSpring_[k * kSlots + s] = oldRolling[*it * kSlots + s];
+            }
+        }
     });
-    candidateBuild_ = dem_->neighbours.builds;
+    candidateBuild_ = dem.neighbours.builds;
 }
 
 void WallContacts::compute(double dt) {
     auto& dem = *dem_;
     auto& P = dem.parcels;
-    const std::size_t n = P.size();
-    if (slotCount_.size() != n) resizeSlots();
-    if (candidateBuild_ != dem.neighbours.builds) refreshCandidates();
-    dem.wallForce.assign(n, Vec3::Zero());
-    if (P.rotation) dem.wallTorque.assign(n, Vec3::Zero());
+    if (candidateBuild_ != dem.neighbours.builds || nearIds_.size() != dem.wallParcels.size()) refreshCandidates();
+    const std::size_t nNear = dem.wallParcels.size();
     const auto& S = *surface_;
     const RollingModel* rolling = dem.rollingModel();
     const bool rollingHistory = rolling && rolling->needsHistory();
     const double overlap = tbb::parallel_reduce(
-        Range(0, n, grain), 0.0,
+        Range(0, nNear, grain), 0.0,
         [&](const Range& r, double maxOverlap) {
-            std::vector<Candidate> contacts;
-            for (std::size_t i = r.begin(); i < r.end(); ++i) {
+            std::vector<Candidate> contacts, kept;
+            for (std::size_t k = r.begin(); k < r.end(); ++k) {
+                const std::size_t i = dem.wallParcels[k];
                 contacts.clear();
                 const Vec3& x = P.position[i];
                 const double radius = P.radius[i];
-                for (std::uint32_t c = candidateOffsets_[i]; c < candidateOffsets_[i + 1]; ++c) {
+                for (std::uint32_t c = candidateOffsets_[k]; c < candidateOffsets_[k + 1]; ++c) {
                     const mesh::Index t = static_cast<mesh::Index>(candidates_[c]);
                     const auto& tv = S.triangleVertices[t];
                     const ClosestPoint q = closestPointOnTriangle(x, S.vertices[tv[0]], S.vertices[tv[1]], S.vertices[tv[2]]);
@@ -167,7 +217,7 @@ void WallContacts::compute(double dt) {
                     }
                     return false;
                 };
-                std::vector<Candidate> kept;
+                kept.clear();
                 for (const Candidate& c : contacts) if (!shadowed(c)) kept.push_back(c);
                 std::sort(kept.begin(), kept.end(), [](const Candidate& a, const Candidate& b) {
                     return a.distance != b.distance ? a.distance < b.distance : a.key < b.key;
@@ -176,10 +226,10 @@ void WallContacts::compute(double dt) {
 
                 // Match history: by feature key, else by a nearly parallel normal (a contact that moved
                 // onto a coplanar neighbour triangle keeps its spring).
-                const std::size_t base = i * kSlots;
+                const std::size_t base = k * kSlots;
                 std::array<std::int64_t, kSlots> oldKey{};
                 std::array<Vec3, kSlots> oldNormal, oldSpring, oldRolling;
-                const int oldCount = slotCount_[i];
+                const int oldCount = slotCount_[k];
                 std::array<bool, kSlots> used{};
                 for (int s = 0; s < oldCount; ++s) {
                     oldKey[s] = slotKey_[base + s];
@@ -229,9 +279,9 @@ void WallContacts::compute(double dt) {
                     if (rollingHistory) slotRollingSpring_[base + k] = rollingSpring;
                     maxOverlap = std::max(maxOverlap, kin.overlap / (2.0 * radius));
                 }
-                slotCount_[i] = static_cast<std::uint8_t>(kept.size());
-                dem.wallForce[i] = force;
-                if (P.rotation) dem.wallTorque[i] = torque;
+                slotCount_[k] = static_cast<std::uint8_t>(kept.size());
+                dem.wallForce[k] = force;
+                if (P.rotation) dem.wallTorque[k] = torque;
             }
             return maxOverlap;
         },
@@ -241,7 +291,7 @@ void WallContacts::compute(double dt) {
 
 std::size_t WallContacts::memoryBytes() const {
     auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
-    return bytes(edgeLookup_) + bytes(candidateOffsets_) + bytes(candidates_) + bytes(slotCount_) + bytes(slotKey_) +
+    return bytes(edgeLookup_) + bytes(nearIds_) + bytes(candidateOffsets_) + bytes(candidates_) + bytes(slotCount_) + bytes(slotKey_) +
            bytes(slotNormal_) + bytes(slotSpring_) + bytes(slotRollingSpring_);
 }
 

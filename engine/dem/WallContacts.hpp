@@ -7,9 +7,12 @@
 // edge holding the vertex is touched. A concave corner so gives one contact per face; a convex edge or
 // corner gives one edge or vertex contact. The contact law is the pair law with R* = R_i, m* = m_i.
 //
-// Candidate triangles per parcel (within r + skin) are refreshed whenever the Verlet list is rebuilt.
-// History (tangential and rolling springs) sits in up to kSlots slots per parcel, matched by feature key
-// and, when a contact crosses onto a neighbouring coplanar triangle, by its normal.
+// Candidate triangles per parcel (closer than r + skin) are refreshed whenever the Verlet list is rebuilt;
+// only parcels with candidates ("near-wall parcels", a thin layer along the walls) are visited each
+// sub-step, and only they carry history: up to kSlots slots each (tangential and rolling springs), matched
+// by feature key and, when a contact crosses onto a neighbouring coplanar triangle, by its normal. The
+// slots follow their parcel by id from one refresh to the next (a parcel in contact is always near).
+// Forces go into the system's sparse DemSystem::wallParcels / wallForce / wallTorque.
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -37,7 +40,8 @@ public:
     WallContacts(DemSystem& dem, std::shared_ptr<const mesh::WallSurface> surface);
     void compute(double dt);
     const mesh::WallSurface& surface() const { return *surface_; }
-    int contactsOf(std::size_t parcel) const { return slotCount_[parcel]; }
+    int contactsOf(std::size_t parcel) const;   // wall contacts of a parcel in the last pass
+    std::size_t nearWallCount() const { return nearIds_.size(); }
     std::size_t memoryBytes() const;
     // Candidates and history slots (checkpoints; the parcels must be loaded first).
     void saveCheckpoint(std::ostream& out) const;
@@ -51,16 +55,15 @@ private:
         Vec3 normal;        // unit, parcel → wall
     };
     void refreshCandidates();
-    void reorder(const std::vector<std::size_t>& order);
-    void resizeSlots();
     std::int32_t edgeOf(mesh::Index a, mesh::Index b) const;
 
     DemSystem* dem_;
     std::shared_ptr<const mesh::WallSurface> surface_;
     std::vector<std::pair<std::uint64_t, std::int32_t>> edgeLookup_;   // (vertex pair key, edge), sorted
     long candidateBuild_ = -1;
+    // Per near-wall parcel k (dem.wallParcels[k], increasing): its id, candidates, slots (kSlots each).
+    std::vector<ParcelId> nearIds_;
     std::vector<std::uint32_t> candidateOffsets_, candidates_;
-    // Slots per parcel: kSlots entries each.
     std::vector<std::uint8_t> slotCount_;
     std::vector<std::int64_t> slotKey_;
     std::vector<Vec3> slotNormal_, slotSpring_, slotRollingSpring_;
