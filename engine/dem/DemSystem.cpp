@@ -198,7 +198,11 @@ void DemSystem::transferHistory(const std::vector<std::uint64_t>& oldKeys, const
 }
 
 void DemSystem::updateNeighbours() {
-    if (!neighbours.needsRebuild(parcels)) return;
+    // The drift already compared the new positions with the list's reference ones (one pass fewer).
+    const bool rebuild = neighbours.stale(parcels.size()) ||
+                         (driftMovedFar_ >= 0 ? driftMovedFar_ == 1 : neighbours.needsRebuild(parcels));
+    driftMovedFar_ = -1;
+    if (!rebuild) return;
     // Keep the history of the old list by pair key (ids), not by index: indices change on sorting/removal.
     std::vector<std::uint64_t> oldKeys(neighbours.pairCount());
     for (std::size_t p = 0; p < oldKeys.size(); ++p) {
@@ -354,13 +358,20 @@ void DemSystem::computeForces() {
 void DemSystem::drift(double dt) {
     if (!forcesCurrent_) computeForces();
     const bool rotation = parcels.rotation;
-    tbb::parallel_for(Range(0, parcels.size(), grain), [&](const Range& r) {
-        for (std::size_t i = r.begin(); i < r.end(); ++i) {
-            parcels.velocity[i] += (0.5 * dt / parcels.mass[i]) * parcels.force[i];
-            parcels.position[i] += dt * parcels.velocity[i];
-            if (rotation) parcels.angularVelocity[i] += (0.5 * dt / parcels.inertia[i]) * parcels.torque[i];
-        }
-    });
+    const bool stale = neighbours.stale(parcels.size());
+    const bool movedFar = tbb::parallel_reduce(
+        Range(0, parcels.size(), grain), stale,
+        [&](const Range& r, bool moved) {
+            for (std::size_t i = r.begin(); i < r.end(); ++i) {
+                parcels.velocity[i] += (0.5 * dt / parcels.mass[i]) * parcels.force[i];
+                parcels.position[i] += dt * parcels.velocity[i];
+                if (rotation) parcels.angularVelocity[i] += (0.5 * dt / parcels.inertia[i]) * parcels.torque[i];
+                if (!moved) moved = neighbours.movedFar(i, parcels.position[i]);
+            }
+            return moved;
+        },
+        [](bool a, bool b) { return a || b; });
+    driftMovedFar_ = movedFar ? 1 : 0;
 }
 
 void DemSystem::finish(double dt, long step) {

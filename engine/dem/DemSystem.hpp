@@ -133,6 +133,7 @@ private:
     ContactLaw law_;
     double effectiveYoungs_ = 0.0, effectiveShear_ = 0.0, wallYoungs_ = 0.0, wallShear_ = 0.0, beta_ = 0.0;
     bool forcesCurrent_ = false;
+    int driftMovedFar_ = -1;   // set by drift (0/1: some parcel moved more than skin / 2), -1 = not known
     double maxOverlapRelative_ = 0.0;
     long steps_ = 0;
     long stepsInProcess_ = 0;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <stdexcept>
 
@@ -149,13 +150,26 @@ void NeighbourList::build(const ParcelArrays& parcels, double skinDistance) {
             std::sort(second.begin() + firstOffsets[i], second.begin() + firstOffsets[i + 1]);
         }
     });
-    // Reverse CSR: counting sort by second parcel, pairs in increasing order within each parcel.
+    // Reverse CSR: counts per second parcel, offsets, a parallel scatter in arbitrary order, then each
+    // parcel's short segment sorted: the unique increasing pair order, whatever the threads did.
     secondOffsets.assign(n + 1, 0);
-    for (std::size_t p = 0; p < nPairs; ++p) ++secondOffsets[second[p] + 1];
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nPairs, 4096), [&](const tbb::blocked_range<std::size_t>& r) {
+        for (std::size_t p = r.begin(); p < r.end(); ++p)
+            std::atomic_ref<std::uint32_t>(secondOffsets[second[p] + 1]).fetch_add(1, std::memory_order_relaxed);
+    });
     for (std::size_t i = 0; i < n; ++i) secondOffsets[i + 1] += secondOffsets[i];
     secondPairs.resize(nPairs);
     std::vector<std::uint32_t> fill(secondOffsets.begin(), secondOffsets.end() - 1);
-    for (std::size_t p = 0; p < nPairs; ++p) secondPairs[fill[second[p]]++] = static_cast<std::uint32_t>(p);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nPairs, 4096), [&](const tbb::blocked_range<std::size_t>& r) {
+        for (std::size_t p = r.begin(); p < r.end(); ++p) {
+            const std::uint32_t slot = std::atomic_ref<std::uint32_t>(fill[second[p]]).fetch_add(1, std::memory_order_relaxed);
+            secondPairs[slot] = static_cast<std::uint32_t>(p);
+        }
+    });
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 1024), [&](const tbb::blocked_range<std::size_t>& r) {
+        for (std::size_t i = r.begin(); i < r.end(); ++i)
+            std::sort(secondPairs.begin() + secondOffsets[i], secondPairs.begin() + secondOffsets[i + 1]);
+    });
 
     referencePosition_ = parcels.position;
     valid_ = true;

@@ -19,6 +19,10 @@ public:
     // True when the list is stale: the parcel count changed or some parcel moved more than skin / 2.
     bool needsRebuild(const ParcelArrays& parcels) const;
     void invalidate() { valid_ = false; }
+    // The per-parcel half of needsRebuild, for a caller that already streams the positions (the drift):
+    // true when the list is not valid for `parcelCount` parcels (then every parcel counts as moved far).
+    bool stale(std::size_t parcelCount) const { return !valid_ || referencePosition_.size() != parcelCount; }
+    bool movedFar(std::size_t i, const Vec3& x) const { return (x - referencePosition_[i]).squaredNorm() > 0.25 * skin * skin; }
 
     // Parcel order by bin (z, y, x) for spatial sorting (locality of the pair loops).
     static std::vector<std::size_t> spatialOrder(const ParcelArrays& parcels, double binSize);
