@@ -70,9 +70,11 @@ public:
     void computeRolling(double dt);
     void gather();
     void finish(double dt, long step);
-    // Extra contact forces per parcel (walls): called between rolling and gather, adds into wallForce /
-    // wallTorque. Set by the wall subsystem; empty when there are no walls.
+    // Extra contact forces (walls): called between rolling and gather; fills wallForce / wallTorque for the
+    // parcels wallParcels (increasing indices: the parcels near a wall, sparse), gathered after the pairs.
+    // Set by the wall subsystem; empty when there are no walls. Cleared when parcels are renumbered.
     std::function<void(double dt)> wallContacts;
+    std::vector<std::uint32_t> wallParcels;
     std::vector<Vec3> wallForce, wallTorque;
     // Called with the new order when parcels are sorted or removed (new index k = old order[k]), so that
     // per-parcel state kept elsewhere (wall contact history) can follow.
@@ -109,10 +111,18 @@ public:
     void noteOverlap(double relative);                                  // walls report theirs
     double kineticEnergy() const;      // translational + rotational [J]
     long stepsDone() const { return steps_; }
+    long stepsInProcess() const { return stepsInProcess_; }   // not checkpointed: tells a restart apart
     std::size_t memoryBytes() const;
     std::size_t bytesPerParcel() const;   // parcel columns + neighbour/pair arrays per parcel, at current size
 
+    // Everything a bitwise-identical continuation needs (engine/dem/DemCheckpoint.cpp): parcel columns, held
+    // fluid and wall forces, counters, the next id, the neighbour list with its reference positions and the
+    // ids it was built with, every pair column (springs included), the step and sort counters.
+    void saveCheckpoint(std::ostream& out) const;
+    void loadCheckpoint(std::istream& in);
+
 private:
+    void clearWallForces();
     void transferHistory(const std::vector<std::uint64_t>& oldKeys, const Pairs& old);
     void resizePairs(std::size_t n);
     std::uint64_t pairKey(std::size_t i, std::size_t j) const;
@@ -123,8 +133,10 @@ private:
     ContactLaw law_;
     double effectiveYoungs_ = 0.0, effectiveShear_ = 0.0, wallYoungs_ = 0.0, wallShear_ = 0.0, beta_ = 0.0;
     bool forcesCurrent_ = false;
+    int driftMovedFar_ = -1;   // set by drift (0/1: some parcel moved more than skin / 2), -1 = not known
     double maxOverlapRelative_ = 0.0;
     long steps_ = 0;
+    long stepsInProcess_ = 0;
     long rebuildsSinceSort_ = 0;
     ParcelId nextId_ = 0;
     std::vector<ParcelId> oldIds_;   // ids at the last build: keys of the current pair list
