@@ -205,11 +205,13 @@ void DemSystem::updateNeighbours() {
     if (!rebuild) return;
     // Keep the history of the old list by pair key (ids), not by index: indices change on sorting/removal.
     std::vector<std::uint64_t> oldKeys(neighbours.pairCount());
-    for (std::size_t p = 0; p < oldKeys.size(); ++p) {
-        const auto a = static_cast<std::uint64_t>(oldIds_[neighbours.first[p]]);
-        const auto b = static_cast<std::uint64_t>(oldIds_[neighbours.second[p]]);
-        oldKeys[p] = a < b ? (a << 32) | b : (b << 32) | a;
-    }
+    tbb::parallel_for(Range(0, oldKeys.size(), 4096), [&](const Range& r) {
+        for (std::size_t p = r.begin(); p < r.end(); ++p) {
+            const auto a = static_cast<std::uint64_t>(oldIds_[neighbours.first[p]]);
+            const auto b = static_cast<std::uint64_t>(oldIds_[neighbours.second[p]]);
+            oldKeys[p] = a < b ? (a << 32) | b : (b << 32) | a;
+        }
+    });
     Pairs old = std::move(pairs);
     const double skin = skinDistance();
     if (settings_.sortInterval > 0 && rebuildsSinceSort_++ % settings_.sortInterval == 0 && parcels.size() > 1) {

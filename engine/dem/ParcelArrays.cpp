@@ -2,6 +2,9 @@
 
 #include <stdexcept>
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include "engine/dem/ColumnStream.hpp"
 
 namespace cgdem::dem {
@@ -66,8 +69,10 @@ void ParcelArrays::compact(const std::vector<char>& keep) {
 void ParcelArrays::permute(const std::vector<std::size_t>& order) {
     if (order.size() != size()) throw std::logic_error("ParcelArrays::permute: order size differs from parcel count");
     forEachColumn(*this, [&](auto& column) {
-        auto copy = column;
-        for (std::size_t k = 0; k < order.size(); ++k) column[k] = copy[order[k]];
+        const auto copy = column;
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, order.size(), 4096), [&](const tbb::blocked_range<std::size_t>& r) {
+            for (std::size_t k = r.begin(); k < r.end(); ++k) column[k] = copy[order[k]];
+        });
     });
 }
 
