@@ -13,12 +13,7 @@ SolveResult solveBiCgStab(const CellMatrix& matrix, const ScalarField& rhs, Scal
     ScalarField r(n), rHat(n), p(n), v(n), s(n), t(n), pHat(n), sHat(n);
     matrix.multiply(x.data(), v.data());
     parallelFor(n, [&](std::int64_t i) { r[i] = rhs[i] - v[i]; });
-    double norm = std::sqrt(dot(rhs, rhs));
-    if (norm == 0.0) {
-        ScalarField scaled = matrix.diagonal.cwiseProduct(x);
-        norm = std::sqrt(dot(scaled, scaled));
-    }
-    if (norm == 0.0) norm = 1.0;
+    const double norm = residualScale(matrix, rhs, x);
     double residual = std::sqrt(dot(r, r)) / norm;
     result.initialResidual = residual;
     result.finalResidual = residual;

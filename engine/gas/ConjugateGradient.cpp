@@ -13,12 +13,7 @@ SolveResult solveConjugateGradient(const CellMatrix& matrix, const ScalarField& 
     ScalarField r(n), z(n), p(n), q(n);
     matrix.multiply(x.data(), q.data());
     parallelFor(n, [&](std::int64_t i) { r[i] = rhs[i] - q[i]; });
-    double norm = std::sqrt(dot(rhs, rhs));
-    if (norm == 0.0) {
-        ScalarField scaled = matrix.diagonal.cwiseProduct(x);
-        norm = std::sqrt(dot(scaled, scaled));
-    }
-    if (norm == 0.0) norm = 1.0;
+    const double norm = residualScale(matrix, rhs, x);
     double residual = std::sqrt(dot(r, r)) / norm;
     result.initialResidual = residual;
     if (residual <= control.tolerance) {

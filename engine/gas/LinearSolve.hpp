@@ -35,5 +35,7 @@ private:
 };
 
 double dot(const ScalarField& a, const ScalarField& b);   // deterministic for any thread count
+// The scale residuals are measured against: |b|, or |diag(A) x| for a zero right-hand side, or 1.
+double residualScale(const CellMatrix& matrix, const ScalarField& rhs, const ScalarField& x);
 
 } // namespace cgdem::gas
