@@ -128,30 +128,27 @@ std::uint64_t DemSystem::pairKey(std::size_t i, std::size_t j) const {
     return a < b ? (a << 32) | b : (b << 32) | a;
 }
 
-PairProperties DemSystem::pairProperties(std::size_t i, std::size_t j) const {
+PairProperties DemSystem::contactProperties(double radius, double mass, double youngs, double shear) const {
     PairProperties p;
-    const double ri = parcels.radius[i], rj = parcels.radius[j];
-    const double mi = parcels.mass[i], mj = parcels.mass[j];
-    p.radius = ri * rj / (ri + rj);
-    p.mass = mi * mj / (mi + mj);
-    p.youngs = effectiveYoungs_;
-    p.shear = effectiveShear_;
+    p.radius = radius;
+    p.mass = mass;
+    p.youngs = youngs;
+    p.shear = shear;
     p.beta = beta_;
     p.friction = settings_.friction;
     p.characteristicVelocity = settings_.characteristicVelocity;
     return p;
 }
 
+PairProperties DemSystem::pairProperties(std::size_t i, std::size_t j) const {
+    const double ri = parcels.radius[i], rj = parcels.radius[j];
+    const double mi = parcels.mass[i], mj = parcels.mass[j];
+    return contactProperties(ri * rj / (ri + rj), mi * mj / (mi + mj), effectiveYoungs_, effectiveShear_);
+}
+
+// A wall is a partner of infinite radius and mass: R* = R_i, m* = m_i (PHYSICS.md §4).
 PairProperties DemSystem::wallProperties(std::size_t i) const {
-    PairProperties p;
-    p.radius = parcels.radius[i];
-    p.mass = parcels.mass[i];
-    p.youngs = wallYoungs_;
-    p.shear = wallShear_;
-    p.beta = beta_;
-    p.friction = settings_.friction;
-    p.characteristicVelocity = settings_.characteristicVelocity;
-    return p;
+    return contactProperties(parcels.radius[i], parcels.mass[i], wallYoungs_, wallShear_);
 }
 
 double DemSystem::rollingInertia(std::size_t i) const {

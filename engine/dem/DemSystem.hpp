@@ -123,6 +123,8 @@ public:
 
 private:
     void clearWallForces();
+    // Effective radius and mass of a contact with this system's material and damping.
+    PairProperties contactProperties(double radius, double mass, double youngs, double shear) const;
     void transferHistory(const std::vector<std::uint64_t>& oldKeys, const Pairs& old);
     void resizePairs(std::size_t n);
     std::uint64_t pairKey(std::size_t i, std::size_t j) const;
