@@ -454,6 +454,7 @@ GasParams readGas(Section& section) {
     gas.momentumModel = section.take<std::string>("momentum_model");
     gas.voidage = section.take<double>("voidage");
     gas.convection = section.take<std::string>("convection");
+    gas.gradient = section.take<std::string>("gradient");
     gas.timeScheme = section.take<std::string>("time_scheme");
     gas.correctors = static_cast<int>(section.take<long long>("correctors"));
     gas.outerCorrectors = static_cast<int>(section.take<long long>("outer_correctors"));
@@ -680,7 +681,7 @@ Values boundaryValues(const BoundaryParams& boundary) {
 Values gasValues(const GasParams& gas) {
     return {{"density", gas.density}, {"viscosity", gas.viscosity}, {"dt", gas.dt}, {"turbulence", gas.turbulence},
             {"momentum_model", gas.momentumModel}, {"voidage", gas.voidage},
-            {"convection", gas.convection}, {"time_scheme", gas.timeScheme}, {"correctors", static_cast<long long>(gas.correctors)},
+            {"convection", gas.convection}, {"gradient", gas.gradient}, {"time_scheme", gas.timeScheme}, {"correctors", static_cast<long long>(gas.correctors)},
             {"outer_correctors", static_cast<long long>(gas.outerCorrectors)},
             {"non_orthogonal_correctors", static_cast<long long>(gas.nonOrthogonalCorrectors)},
             {"velocity_relaxation", gas.velocityRelaxation}, {"pressure_relaxation", gas.pressureRelaxation},

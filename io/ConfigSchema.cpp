@@ -131,6 +131,8 @@ std::vector<SectionSchema> buildSchema() {
              "Prescribed uniform voidage of a gas-only run (porous zone, verification); with [particles] the coupling provides it."),
          key("convection", VT::String, std::string("van_leer"), oneOf({"upwind", "van_leer"}), "",
              "Convection scheme: first-order upwind or the second-order van Leer TVD limiter."),
+         key("gradient", VT::String, std::string("auto"), oneOf({"auto", "linear", "quadratic"}), "",
+             "Cell gradients: linear least squares on the face neighbours, quadratic on the vertex neighbours (second order on tetrahedra and prisms), or auto (quadratic unless every cell is an orthogonal hexahedron)."),
          key("time_scheme", VT::String, std::string("euler"), oneOf({"euler", "bdf2"}), "",
              "Time discretisation: implicit Euler or second-order backward differences."),
          key("correctors", VT::Integer, 2LL, range(atLeast(1.0), atMost(20.0)), "", "PISO pressure correctors per step."),

@@ -18,7 +18,8 @@ void GasSolver::computeVelocityGradients() {
     std::vector<double> boundaryValues(m.nBoundaryFaces());
     for (int i = 0; i < 3; ++i) {
         for (mesh::Index b = 0; b < m.nBoundaryFaces(); ++b) boundaryValues[b] = state_.boundaryVelocity(b, i);
-        velocityGradient_.compute(state_.velocity.col(i).data(), boundaryValues.data(), velocityGradients_[i]);
+        velocityGradient_.compute(state_.velocity.col(i).data(), boundaryValues.data(), velocityGradients_[i],
+                                  velocityHessians_[i]);
     }
 }
 
@@ -45,9 +46,9 @@ void GasSolver::assembleMomentum(double dt, const TimeWeights& weights) {
             const Vec3 gradUpwind = velocityGradients_[i].row(upwind).transpose();
             const double increment = limitedIncrement(settings_.convection, u(upwind, i), u(downwind, i),
                                                       gradUpwind.dot(d), linearShare);
-            const Vec3 gradFace = w * velocityGradients_[i].row(owner).transpose() +
-                                  (1.0 - w) * velocityGradients_[i].row(neighbour).transpose();
-            faceExplicit(f, i) = massFlux * increment - state_.faceVoidage[f] * mu * deltas_.correction[f].dot(gradFace);
+            faceExplicit(f, i) = massFlux * increment -
+                                 state_.faceVoidage[f] * mu *
+                                     velocityGradient_.faceCorrection(static_cast<mesh::Index>(f), velocityGradients_[i], velocityHessians_[i]);
         }
     });
     momentum_.setOffDiagonal(ownerRow, neighbourRow);
@@ -84,7 +85,7 @@ void GasSolver::assembleMomentum(double dt, const TimeWeights& weights) {
             diagonal += diffusion;
             source += (diffusion - massFlux) * boundaryValue;
             for (int i = 0; i < 3; ++i)
-                source[i] += state_.faceVoidage[f] * mu * deltas_.correction[f].dot(velocityGradients_[i].row(c).transpose());
+                source[i] += state_.faceVoidage[f] * mu * velocityGradient_.faceCorrection(f, velocityGradients_[i], velocityHessians_[i]);
         }
         if (alpha < 1.0) {
             source += (1.0 - alpha) / alpha * diagonal * u.row(c).transpose();
@@ -97,7 +98,7 @@ void GasSolver::assembleMomentum(double dt, const TimeWeights& weights) {
 
 void GasSolver::solveMomentum(GasStepReport& report) {
     const mesh::Mesh& m = *mesh_;
-    pressureGradient_.compute(state_.pressure.data(), boundaryPressure_.data(), pressureGradientValues_);
+    pressureGradient_.compute(state_.pressure.data(), boundaryPressure_.data(), pressureGradientValues_, pressureHessian_);
     const JacobiPreconditioner preconditioner(momentum_);
     ScalarField rhs(m.nCells()), x(m.nCells());
     for (int i = 0; i < 3; ++i) {

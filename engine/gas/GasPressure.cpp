@@ -38,12 +38,19 @@ void GasSolver::correctPressure(double dt, const TimeWeights& weights, GasStepRe
         diffusivity[c] = pressureCoefficient_[c] * rA[c];
     });
 
-    // Predicted fluxes F* and face coefficients of the pressure Laplacian. The face momentum balance is
-    // a_f u_f = h_f - pc_f grad p_f with a = a_P / V and h = H / V interpolated separately (not their
-    // quotient HbyA): a uniform flow through a jump of K (porous zone edge) then stays uniform, where
-    // interpolating HbyA would push a spurious flux through the interface.
-    ScalarField perVolumeDiagonal(nCells);
-    parallelFor(nCells, [&](std::int64_t c) { perVolumeDiagonal[c] = momentum_.diagonal[c] / m.cellVolumes[c]; });
+    // Predicted fluxes F* and face coefficients of the pressure Laplacian. HbyA is interpolated to the face
+    // with the linear weights scaled by the local part of the diagonal, L = rho eps / dt + K per volume:
+    //   HbyA_f = [w L_P HbyA_P + (1 - w) L_N HbyA_N] / [w L_P + (1 - w) L_N].
+    // Where K jumps (edge of a porous zone) this is the face momentum balance L_f u_f = h_f - pc grad p of
+    // the two cells, so a uniform flow through the jump stays uniform, where plain linear interpolation
+    // would push a spurious flux through the interface. The neighbour coefficients (viscous, convective)
+    // stay out of the weights: they vary by O(1) from cell to cell on a tetrahedral mesh, and weighting by
+    // them would make the face velocity, and so the solution, first order.
+    ScalarField perVolumeDiagonal(nCells), localDiagonal(nCells);
+    parallelFor(nCells, [&](std::int64_t c) {
+        perVolumeDiagonal[c] = momentum_.diagonal[c] / m.cellVolumes[c];
+        localDiagonal[c] = rho * weights.current * state_.voidage[c] / dt + state_.exchangeCoefficient[c];
+    });
     const bool modelA = settings_.model == MomentumModel::A;
     std::vector<double> predicted(m.nFaces()), faceDiffusivity(m.nFaces(), 0.0), coefficient(nInternal);
     parallelFor(nInternal, [&](std::int64_t f) {
@@ -52,8 +59,8 @@ void GasSolver::correctPressure(double dt, const TimeWeights& weights, GasStepRe
         const Vec3 area = m.faceAreas[f];
         const double eps = state_.faceVoidage[f];
         const double aFace = w * perVolumeDiagonal[owner] + (1.0 - w) * perVolumeDiagonal[neighbour];
-        const Vec3 hFace = w * perVolumeDiagonal[owner] * hByA.row(owner).transpose() +
-                           (1.0 - w) * perVolumeDiagonal[neighbour] * hByA.row(neighbour).transpose();
+        const double ownerShare = w * localDiagonal[owner] / (w * localDiagonal[owner] + (1.0 - w) * localDiagonal[neighbour]);
+        const Vec3 hByAFace = ownerShare * hByA.row(owner).transpose() + (1.0 - ownerShare) * hByA.row(neighbour).transpose();
         const auto oldFace = [&](const VectorField& velocity, const ScalarField& voidage) {
             return (w * voidage[owner] * velocity.row(owner) + (1.0 - w) * voidage[neighbour] * velocity.row(neighbour))
                 .dot(area.transpose());
@@ -62,7 +69,7 @@ void GasSolver::correctPressure(double dt, const TimeWeights& weights, GasStepRe
             rho / (dt * aFace) *
             (weights.old * (state_.fluxOld[f] - oldFace(state_.velocityOld, state_.voidageOld)) -
              weights.oldOld * (state_.fluxOldOld[f] - oldFace(state_.velocityOldOld, state_.voidageOldOld)));
-        predicted[f] = eps * (hFace.dot(area) / aFace + ddtCorrection);
+        predicted[f] = eps * (hByAFace.dot(area) + ddtCorrection);
         faceDiffusivity[f] = eps * (modelA ? eps : 1.0) / aFace;
         coefficient[f] = faceDiffusivity[f] * deltas_.orthogonal[f];
     });
@@ -84,10 +91,10 @@ void GasSolver::correctPressure(double dt, const TimeWeights& weights, GasStepRe
             const mesh::Index owner = m.owner[f];
             const double eps = state_.faceVoidage[f];
             const double boundaryDiffusivity = eps * (modelA ? eps : 1.0) * rA[owner];
-            // F_b = eps_b HbyA_P . S - D_b [orth (p_b - p_P) + k . grad p_P], with the lagged gradient.
+            // F_b = eps_b HbyA_P . S - D_b [orth (p_b - p_P) + correction], with the lagged gradient.
             const double normalGradientTimesArea =
                 (eps * hByA.row(owner).dot(m.faceAreas[f].transpose()) - state_.flux[f]) / boundaryDiffusivity -
-                deltas_.correction[f].dot(pressureGradientValues_.row(owner).transpose());
+                pressureGradient_.faceCorrection(f, pressureGradientValues_, pressureHessian_);
             boundaryPressure_[b] = state_.pressure[owner] + normalGradientTimesArea / deltas_.orthogonal[f];
         });
     };
@@ -115,10 +122,18 @@ void GasSolver::correctPressure(double dt, const TimeWeights& weights, GasStepRe
     else
         preconditioner = std::make_unique<JacobiPreconditioner>(pressureEquation_);
     ScalarField rhs(nCells);
+    // The explicit non-orthogonal part of each face gradient, shared by the right-hand side and the fluxes so
+    // that they balance exactly.
+    std::vector<double> nonOrthogonalPart(m.nFaces(), 0.0);
     const ScalarField previousPressure = state_.pressure;
     for (int nonOrthogonal = 0; nonOrthogonal <= settings_.nonOrthogonalCorrectors; ++nonOrthogonal) {
         updateFluxBoundaryPressure();
-        pressureGradient_.compute(state_.pressure.data(), boundaryPressure_.data(), pressureGradientValues_);
+        pressureGradient_.compute(state_.pressure.data(), boundaryPressure_.data(), pressureGradientValues_, pressureHessian_);
+        parallelFor(m.nFaces(), [&](std::int64_t f) {
+            if (m.isInternal(static_cast<mesh::Index>(f)) || pressureBoundaryFaces_[f - nInternal])
+                nonOrthogonalPart[f] =
+                    pressureGradient_.faceCorrection(static_cast<mesh::Index>(f), pressureGradientValues_, pressureHessian_);
+        });
         parallelFor(nCells, [&](std::int64_t c) {
             double sum = -m.cellVolumes[c] *
                          (weights.current * state_.voidage[c] - weights.old * state_.voidageOld[c] +
@@ -127,16 +142,12 @@ void GasSolver::correctPressure(double dt, const TimeWeights& weights, GasStepRe
                 const mesh::Index f = m.cellFaces[k];
                 if (m.isInternal(f)) {
                     const double sign = m.owner[f] == c ? 1.0 : -1.0;
-                    const double w = m.faceWeights[f];
-                    const Vec3 gradFace = w * pressureGradientValues_.row(m.owner[f]).transpose() +
-                                          (1.0 - w) * pressureGradientValues_.row(m.neighbour[f]).transpose();
-                    sum += sign * (-predicted[f] + faceDiffusivity[f] * deltas_.correction[f].dot(gradFace));
+                    sum += sign * (-predicted[f] + faceDiffusivity[f] * nonOrthogonalPart[f]);
                 } else {
                     sum -= predicted[f];
                     const mesh::Index b = f - nInternal;
                     if (pressureBoundaryFaces_[b])
-                        sum += faceDiffusivity[f] * (deltas_.orthogonal[f] * boundaryPressure_[b] +
-                                                     deltas_.correction[f].dot(pressureGradientValues_.row(c).transpose()));
+                        sum += faceDiffusivity[f] * (deltas_.orthogonal[f] * boundaryPressure_[b] + nonOrthogonalPart[f]);
                 }
             }
             rhs[c] = sum;
@@ -153,23 +164,20 @@ void GasSolver::correctPressure(double dt, const TimeWeights& weights, GasStepRe
         parallelFor(m.nFaces(), [&](std::int64_t f) {
             const mesh::Index owner = m.owner[f];
             if (m.isInternal(static_cast<mesh::Index>(f))) {
-                const double w = m.faceWeights[f];
-                const Vec3 gradFace = w * pressureGradientValues_.row(owner).transpose() +
-                                      (1.0 - w) * pressureGradientValues_.row(m.neighbour[f]).transpose();
                 state_.flux[f] = predicted[f] - coefficient[f] * (state_.pressure[m.neighbour[f]] - state_.pressure[owner]) -
-                                 faceDiffusivity[f] * deltas_.correction[f].dot(gradFace);
+                                 faceDiffusivity[f] * nonOrthogonalPart[f];
             } else if (pressureBoundaryFaces_[f - nInternal]) {
                 const mesh::Index b = f - nInternal;
                 state_.flux[f] = predicted[f] -
                                  faceDiffusivity[f] * (deltas_.orthogonal[f] * (boundaryPressure_[b] - state_.pressure[owner]) +
-                                                       deltas_.correction[f].dot(pressureGradientValues_.row(owner).transpose()));
+                                                       nonOrthogonalPart[f]);
             }
         });
     }
     if (settings_.pressureRelaxation < 1.0)
         state_.pressure = previousPressure + settings_.pressureRelaxation * (state_.pressure - previousPressure);
     updateFluxBoundaryPressure();
-    pressureGradient_.compute(state_.pressure.data(), boundaryPressure_.data(), pressureGradientValues_);
+    pressureGradient_.compute(state_.pressure.data(), boundaryPressure_.data(), pressureGradientValues_, pressureHessian_);
     parallelFor(nCells, [&](std::int64_t c) {
         state_.velocity.row(c) = hByA.row(c) - diffusivity[c] * pressureGradientValues_.row(c);
     });

@@ -16,6 +16,9 @@ GasSettings GasSettings::fromParams(const GasParams& params, const Vector3& grav
     settings.gravity = Vec3(gravity[0], gravity[1], gravity[2]);
     settings.model = params.momentumModel == "B" ? MomentumModel::B : MomentumModel::A;
     settings.convection = params.convection == "upwind" ? ConvectionScheme::Upwind : ConvectionScheme::VanLeer;
+    settings.gradient = params.gradient == "linear"      ? GradientChoice::Linear
+                        : params.gradient == "quadratic" ? GradientChoice::Quadratic
+                                                         : GradientChoice::Auto;
     settings.timeScheme = params.timeScheme == "bdf2" ? TimeScheme::Bdf2 : TimeScheme::Euler;
     settings.correctors = params.correctors;
     settings.outerCorrectors = params.outerCorrectors;

@@ -20,6 +20,11 @@ enum class TimeScheme { Euler, Bdf2 };
 // (BlockIncompleteCholesky.hpp), chosen by measurement in tests/bench/bench_gas_step.cpp.
 enum class PressurePreconditioner { Jacobi, BlockIncompleteCholesky };
 
+// Cell gradients (LeastSquaresGradient.hpp): the linear fit on the face neighbours, the quadratic fit on the
+// vertex neighbours, or "auto": quadratic where the mesh needs it (any cell that is not a hexahedron, or a
+// face more than 5 degrees non-orthogonal), linear on orthogonal hexahedra where both are second order.
+enum class GradientChoice { Auto, Linear, Quadratic };
+
 struct GasSettings {
     double density = 1.184;           // [kg/m3]
     double viscosity = 1.855e-5;      // [Pa s]
@@ -33,6 +38,7 @@ struct GasSettings {
     double velocityRelaxation = 1.0;   // implicit under-relaxation of the momentum equation (Patankar)
     double pressureRelaxation = 1.0;
     bool momentumPredictor = true;
+    GradientChoice gradient = GradientChoice::Auto;
     SolverControl pressureSolver{1e-10, 5000};
     PressurePreconditioner pressurePreconditioner = PressurePreconditioner::BlockIncompleteCholesky;
     SolverControl momentumSolver{1e-9, 500};

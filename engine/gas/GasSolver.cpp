@@ -16,6 +16,18 @@ std::vector<char> boundaryMask(const mesh::Mesh& mesh, const GasBoundary& bounda
     }
     return mask;
 }
+GradientOrder chooseGradientOrder(const mesh::Mesh& mesh, GradientChoice choice) {
+    if (choice == GradientChoice::Linear) return GradientOrder::Linear;
+    if (choice == GradientChoice::Quadratic) return GradientOrder::Quadratic;
+    for (mesh::CellType type : mesh.cellTypes)
+        if (type != mesh::CellType::Hexa) return GradientOrder::Quadratic;
+    const double cosLimit = std::cos(5.0 * 3.14159265358979323846 / 180.0);
+    for (mesh::Index f = 0; f < mesh.nInternalFaces; ++f) {
+        const Vec3 d = mesh.cellCentres[mesh.neighbour[f]] - mesh.cellCentres[mesh.owner[f]];
+        if (d.dot(mesh.faceAreas[f]) < cosLimit * d.norm() * mesh.faceAreas[f].norm()) return GradientOrder::Quadratic;
+    }
+    return GradientOrder::Linear;
+}
 } // namespace
 
 GasSolver::GasSolver(std::shared_ptr<const mesh::Mesh> mesh, GasSettings settings, GasBoundary boundary)
@@ -23,8 +35,9 @@ GasSolver::GasSolver(std::shared_ptr<const mesh::Mesh> mesh, GasSettings setting
       deltas_(FaceDeltas::fromMesh(*mesh_)), pattern_(MatrixPattern::fromMesh(*mesh_)),
       velocityBoundaryFaces_(boundaryMask(*mesh_, boundary_, false)),
       pressureBoundaryFaces_(boundaryMask(*mesh_, boundary_, true)),
-      velocityGradient_(*mesh_, deltas_, velocityBoundaryFaces_),
-      pressureGradient_(*mesh_, deltas_, std::vector<char>(mesh_->nBoundaryFaces(), 1)),
+      gradientOrder_(chooseGradientOrder(*mesh_, settings_.gradient)),
+      velocityGradient_(*mesh_, deltas_, velocityBoundaryFaces_, gradientOrder_),
+      pressureGradient_(*mesh_, deltas_, std::vector<char>(mesh_->nBoundaryFaces(), 1), gradientOrder_),
       voidageGradient_(*mesh_, deltas_, std::vector<char>(mesh_->nBoundaryFaces(), 0)),
       boundaryPressure_(mesh_->nBoundaryFaces(), 0.0),
       state_(mesh_->nCells(), mesh_->nFaces(), mesh_->nBoundaryFaces()), momentum_(pattern_),
@@ -32,6 +45,7 @@ GasSolver::GasSolver(std::shared_ptr<const mesh::Mesh> mesh, GasSettings setting
       pressureCoefficient_(ScalarField::Ones(mesh_->nCells())) {
     const mesh::Mesh& m = *mesh_;
     pressureGradientValues_ = VectorField::Zero(m.nCells(), 3);
+    pressureHessian_ = HessianField::Zero(m.nCells(), 6);
     for (mesh::Index b = 0; b < m.nBoundaryFaces(); ++b) {
         const mesh::Index f = m.nInternalFaces + b;
         const PatchCondition& condition = boundary_.of(m, f);
@@ -85,7 +99,8 @@ void GasSolver::updateFaceVoidage() {
     if (state_.faceVoidageGiven) return;
     const mesh::Mesh& m = *mesh_;
     VectorField gradient;
-    voidageGradient_.compute(state_.voidage.data(), nullptr, gradient);
+    HessianField unused;
+    voidageGradient_.compute(state_.voidage.data(), nullptr, gradient, unused);
     parallelFor(m.nFaces(), [&](std::int64_t f) {
         const mesh::Index owner = m.owner[f];
         if (m.isInternal(static_cast<mesh::Index>(f))) {
@@ -201,7 +216,7 @@ std::size_t GasSolver::memoryBytes() const {
     const std::size_t cells = static_cast<std::size_t>(mesh_->nCells());
     return state_.memoryBytes() + deltas_.memoryBytes() + pattern_->memoryBytes() + velocityGradient_.memoryBytes() +
            pressureGradient_.memoryBytes() + voidageGradient_.memoryBytes() + momentum_.memoryBytes() +
-           pressureEquation_.memoryBytes() + sizeof(double) * (cells * (3 + 1 + 9 + 3) + boundaryPressure_.size());
+           pressureEquation_.memoryBytes() + sizeof(double) * (cells * (3 + 1 + 9 + 3 + (gradientOrder_ == GradientOrder::Quadratic ? 24 : 0)) + boundaryPressure_.size());
 }
 
 } // namespace cgdem::gas

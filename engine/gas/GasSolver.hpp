@@ -60,6 +60,7 @@ public:
     // Cell gradient of p_rgh of the last pressure correction [Pa/m] (the coupling's pressure-gradient force).
     const VectorField& pressureGradient() const { return pressureGradientValues_; }
     std::size_t memoryBytes() const;
+    GradientOrder gradientOrder() const { return gradientOrder_; }
 
     // Everything a bitwise-identical continuation needs (GasState, the fixed-flux boundary pressure):
     // written by saveCheckpoint, restored by loadCheckpoint on a solver built from the same mesh and
@@ -84,6 +85,7 @@ private:
     FaceDeltas deltas_;
     std::shared_ptr<const MatrixPattern> pattern_;
     std::vector<char> velocityBoundaryFaces_, pressureBoundaryFaces_;
+    GradientOrder gradientOrder_;
     LeastSquaresGradient velocityGradient_, pressureGradient_, voidageGradient_;
     // p_rgh on boundary faces: fixed on pressure outlets; elsewhere the value whose normal gradient gives
     // the prescribed flux (OpenFOAM's fixedFluxPressure), so the cell gradient next to an inlet or wall
@@ -94,6 +96,7 @@ private:
     VectorField momentumSource_;             // right-hand side without the pressure gradient [N]
     ScalarField pressureCoefficient_;        // eps (Model A) or 1 (Model B)
     VectorField velocityGradients_[3], pressureGradientValues_;
+    HessianField velocityHessians_[3], pressureHessian_;
     ScalarField imbalance_;
 };
 

@@ -66,6 +66,10 @@ Vec3 source(const Vec3& x) {
 }
 
 // Relative volume-weighted L2 error of the velocity at steady state on an n-division box of `type`.
+// Hexahedra march to the steady state with PISO. Tetrahedra and prisms take SIMPLE iterations with
+// relaxation (three outer iterations per pseudo step): at dt = 0.05 the viscous number mu dt / (rho h^2)
+// exceeds ~1 there, and PISO's lagged non-orthogonal pressure correction then diverges (see the case
+// docs' gas notes); for a steady problem relaxation is the appropriate iteration anyway.
 double steadyError(mesh::CellType type, int n) {
     mesh::BoxSpec spec;
     spec.cells = {n, n, n};
@@ -79,6 +83,11 @@ double steadyError(mesh::CellType type, int n) {
     settings.convection = ConvectionScheme::VanLeer;
     settings.pressureSolver.tolerance = 1e-9;
     settings.momentumSolver.tolerance = 1e-9;
+    if (type != mesh::CellType::Hexa) {
+        settings.outerCorrectors = 3;
+        settings.velocityRelaxation = 0.7;
+        settings.pressureRelaxation = 0.3;
+    }
     auto box = test::boundaryOf("box", "velocity_inlet");
     box.velocity = Vector3{0.0, 0.0, 0.0};
     GasSolver solver = test::makeSolver(mesh, settings, {{"box", box}});
@@ -92,7 +101,7 @@ double steadyError(mesh::CellType type, int n) {
     solver.setVelocity(velocity);
     double change = 1.0;
     int steps = 0;
-    for (; steps < 200 && change > 1e-7; ++steps) {
+    for (; steps < 400 && change > 1e-7; ++steps) {
         const VectorField before = state.velocity;
         solver.advance(0.05);
         change = (state.velocity - before).cwiseAbs().maxCoeff();
@@ -107,6 +116,16 @@ double steadyError(mesh::CellType type, int n) {
     return std::sqrt(error / norm);
 }
 
+// Two refinements on tetrahedra or prisms: the quadratic least-squares gradients (gas.gradient = auto) make
+// the viscous and pressure face gradients exact for quadratic fields; with the linear face-neighbour fit the
+// tetrahedral error stalls (0.19, 0.15, 0.14 on 4, 8, 16 divisions: an O(1) truncation error).
+void expectConvergence(mesh::CellType type, int coarse, double minimumOrder, const char* name) {
+    const double e1 = steadyError(type, coarse), e2 = steadyError(type, 2 * coarse);
+    const double order = std::log2(e1 / e2);
+    std::printf("%s: L2 errors %.3e %.3e, order %.2f\n", name, e1, e2, order);
+    EXPECT_GE(order, minimumOrder) << name;
+}
+
 void expectSecondOrder(mesh::CellType type, int coarse, const char* name) {
     const double e1 = steadyError(type, coarse), e2 = steadyError(type, 2 * coarse), e3 = steadyError(type, 4 * coarse);
     const double order12 = std::log2(e1 / e2), order23 = std::log2(e2 / e3);
@@ -119,8 +138,14 @@ void expectSecondOrder(mesh::CellType type, int coarse, const char* name) {
 } // namespace
 
 TEST(GasManufactured, SecondOrderOnHexahedra) { expectSecondOrder(mesh::CellType::Hexa, 6, "hex"); }
-// Disabled: on the Kuhn tetrahedra (8 divisions) and prisms (12 divisions) the pseudo-transient march at
-// dt = 0.05 diverges after ~25 steps (NaN) — an open defect of the solver, not of the test. Run with
+// Tetrahedra 4 -> 8 divisions (measured 0.1358 -> 0.0448, order 1.60); prisms 6 -> 12 (0.0760 -> 0.0192,
+// order 1.98).
+TEST(GasManufactured, ConvergesOnTetrahedra) { expectConvergence(mesh::CellType::Tetra, 4, 1.5, "tet"); }
+TEST(GasManufactured, ConvergesOnPrisms) { expectConvergence(mesh::CellType::Prism, 6, 1.8, "prism"); }
+// Disabled: the third refinement falls short of 1.8 (tetrahedra 8 -> 16: 0.0448 -> 0.0181, order 1.31;
+// prisms 12 -> 24: 0.0192 -> 0.0086, order 1.16) and each finest level takes ~1.5 min. The remaining first-
+// order part comes from the pressure-velocity coupling: the momentum equation alone (no pressure correction)
+// converges at order 2.0 on the same prisms, the coupled Stokes-Darcy problem at 0.7. Run with
 // --gtest_also_run_disabled_tests.
 TEST(GasManufactured, DISABLED_SecondOrderOnTetrahedra) { expectSecondOrder(mesh::CellType::Tetra, 4, "tet"); }
 TEST(GasManufactured, DISABLED_SecondOrderOnPrisms) { expectSecondOrder(mesh::CellType::Prism, 6, "prism"); }
