@@ -125,9 +125,10 @@ void CouplingSystem::computeDrag(const dem::ParcelArrays& parcels, const std::ve
         in.velocity = parcels.velocity[i];
         in.otherForce = (i < nonFluidForce.size() ? nonFluidForce[i] : Vec3::Zero()) + pressureForce_[i];
         in.mass = parcels.mass[i];
-        in.coefficient = parcelCoefficientAt(voidage_[c], (in.gasVelocity - in.velocity).norm(), parcels.primaryDiameter[i],
-                                             parcels.scaleFactor[i], corrected ? correction_[i] : 1.0);
-        const ParcelDragResult out = parcelDrag(in, dt, settings_.implicitDrag);
+        const double eps = voidage_[c], d0 = parcels.primaryDiameter[i], l = parcels.scaleFactor[i];
+        const double hd = corrected ? correction_[i] : 1.0;
+        const ParcelDragResult out = parcelDrag(
+            in, [&](double slip) { return parcelCoefficientAt(eps, slip, d0, l, hd); }, dt, settings_.implicitDrag);
         dragForce_[i] = out.force;
         gasSource_[i] = out.gasSource;
         parcelCoefficient_[i] = out.coefficient;

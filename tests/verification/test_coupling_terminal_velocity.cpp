@@ -1,8 +1,8 @@
 // A single parcel settling in a large quiescent box (VALIDATION.md §3): the coupling's drag and
 // pressure-gradient (buoyancy) force, held over each coupling step as the DEM holds it, must bring the parcel
 // to the Schiller–Naumann terminal velocity solved here from (ρp − ρg) V g = 3π μ d v (1 + 0.15 Re^0.687):
-// at Re ≈ 0.1, 10 and 500 within 1 %, explicit at Δt = τ_p / 20 and implicit at Δt = 10 τ_p (stable,
-// monotone in the Stokes regime, bounded above it). Coarse-graining invariance: parcels of l = 1…5 (W = l³) settle at the particle's velocity.
+// at Re ≈ 0.1, 10 and 500 within 1 %, explicit at Δt = τ_p / 20 and implicit at Δt = 10 τ_p (stable and
+// monotone at every Re: the implicit coefficient is evaluated at the new slip, ParcelDrag.hpp). Coarse-graining invariance: parcels of l = 1…5 (W = l³) settle at the particle's velocity.
 #include <gtest/gtest.h>
 
 #include "CouplingTestSupport.hpp"
@@ -81,17 +81,29 @@ TEST(CouplingTerminalVelocity, SchillerNaumannExplicitAndImplicit) {
                     explicitRun.speeds.back(), implicitRun.speeds.back());
         EXPECT_NEAR(explicitRun.speeds.back(), vt, 0.01 * vt) << "Re " << re;
         EXPECT_NEAR(implicitRun.speeds.back(), vt, 0.01 * vt) << "Re " << re;
-        // Monotone where the drag is near-linear in the slip (Stokes); at Re 10 and 500 the coefficient is
-        // lagged by one step (K at the old slip) and the first step overshoots, then converges: bounded.
-        if (re > 1.0) {
-            for (double v : implicitRun.speeds) ASSERT_LT(v, 10.0 * vt);
-            continue;
-        }
+        // Stable and monotone at every Re: the coefficient is taken at the new slip (backward Euler of a
+        // relaxation whose force decreases with v), so the speed rises step by step and never passes v_t.
         for (std::size_t k = 1; k < implicitRun.speeds.size(); ++k) {
-            ASSERT_GE(implicitRun.speeds[k], implicitRun.speeds[k - 1] - 1e-12 * vt) << "not monotone at step " << k;
-            ASSERT_LE(implicitRun.speeds[k], vt * (1 + 1e-6)) << "overshoot at step " << k;
+            ASSERT_GE(implicitRun.speeds[k], implicitRun.speeds[k - 1] - 1e-12 * vt) << "Re " << re << ": not monotone at step " << k;
+            ASSERT_LE(implicitRun.speeds[k], vt * (1 + 1e-9)) << "Re " << re << ": overshoot at step " << k;
         }
     }
+}
+
+TEST(CouplingTerminalVelocity, ImplicitSlipSolvesTheBackwardEulerEquation) {
+    // s (1 + r K(s)) = s* for a Newton-regime K ∝ s (where a fixed point on K would not converge), an
+    // Ergun-like K = A + B s and a constant K (closed form s*/(1 + r K)).
+    const double target = 3.0, rate = 50.0;
+    for (const CoefficientOfSlip& k : {CoefficientOfSlip([](double s) { return 0.7 * s; }),
+                                       CoefficientOfSlip([](double s) { return 0.2 + 0.05 * s; }),
+                                       CoefficientOfSlip([](double) { return 0.4; })}) {
+        const double s = implicitSlip(target, rate, k);
+        EXPECT_NEAR(s * (1 + rate * k(s)), target, 1e-11 * target);
+        EXPECT_GE(s, 0.0);
+        EXPECT_LE(s, target);
+    }
+    EXPECT_NEAR(implicitSlip(target, rate, [](double) { return 0.4; }), target / (1 + rate * 0.4), 1e-12 * target);
+    EXPECT_EQ(implicitSlip(0.0, rate, [](double) { return 0.4; }), 0.0);
 }
 
 TEST(CouplingTerminalVelocity, ExplicitDragAtTenRelaxationTimesIsWhatImplicitFixes) {
