@@ -162,9 +162,22 @@ GasStepReport GasSolver::advance(double dt) {
     imbalance_ = computeImbalance(dt, weights);
     const ScalarField& imbalance = imbalance_;
     const mesh::Mesh& m = *mesh_;
-    double scale = deterministicSum(m.nBoundaryFaces(), [&](std::int64_t b) { return std::abs(state_.flux[m.nInternalFaces + b]); });
-    if (scale == 0.0) scale = deterministicSum(m.nInternalFaces, [&](std::int64_t f) { return std::abs(state_.flux[f]); });
-    if (scale == 0.0) scale = 1.0;
+    // The scale is the volume flow the step moves: through the boundary plus what the voidage change
+    // displaces (V |d(eps)/dt|), with a floor of 1e-5 of the domain volume per step. A closed box with
+    // parcels falling has no net boundary flux and, in the many steps where no parcel changes cell, no
+    // displacement either: the gas is then at rest and its fluxes are the pressure solver's residual
+    // (relative to |b|, which holds the body forces the pressure balances). Normalising by the boundary
+    // flux alone turned the round-off sum of those residuals into a relative error of 1; the floor keeps
+    // the measure relative to the flow in flow-through beds (U dt / H ~ 1e-4..1e-3 of the domain per step).
+    const double boundaryFlow =
+        deterministicSum(m.nBoundaryFaces(), [&](std::int64_t b) { return std::abs(state_.flux[m.nInternalFaces + b]); });
+    const double displacedFlow = deterministicSum(m.nCells(), [&](std::int64_t c) {
+        return m.cellVolumes[c] *
+               std::abs(weights.current * state_.voidage[c] - weights.old * state_.voidageOld[c] + weights.oldOld * state_.voidageOldOld[c]) /
+               dt;
+    });
+    const double domainFlow = deterministicSum(m.nCells(), [&](std::int64_t c) { return m.cellVolumes[c]; }) / dt;
+    const double scale = boundaryFlow + displacedFlow + 1e-5 * domainFlow;
     report.continuityGlobal = std::abs(deterministicSum(m.nCells(), [&](std::int64_t c) { return imbalance[c]; })) / scale;
     report.continuityLocal = deterministicSum(m.nCells(), [&](std::int64_t c) { return std::abs(imbalance[c]); }) / scale;
     state_.voidageOldOld = state_.voidageOld;

@@ -27,6 +27,7 @@ struct GasStepReport {
     double pressureResidual = 0.0;   // initial residual of the last pressure solve
     double pressureFinalResidual = 0.0;
     bool converged = true;           // every linear solve reached its tolerance
+    // Flux scale: boundary flux + V |d(eps)/dt| + 1e-5 V_domain / dt (GasSolver::advance) [m3/s].
     double continuityGlobal = 0.0;   // |sum over cells of the mass imbalance| / flux scale
     double continuityLocal = 0.0;    // sum over cells of |imbalance| / flux scale
 };

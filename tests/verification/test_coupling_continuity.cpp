@@ -1,0 +1,44 @@
+// Gas continuity in coupled runs (VALIDATION.md §2 "continuity per step ≤ 1e-8 relative", with the
+// voidage the coupling delivers): parcels falling in a box closed at the bottom (no net boundary flux:
+// the gas only fills the volume the parcels leave, through the outlet) and parcels in an inflow. The
+// worst step's |Σ cell imbalance| relative to the volume flow the step moves (boundary flux plus the
+// displaced volume V |dε/dt|) is what summary.json reports as conservation.gas_mass_imbalance_rel.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "engine/graph/Simulation.hpp"
+#include "io/CaseMesh.hpp"
+#include "io/Config.hpp"
+
+using namespace cgdem;
+
+namespace {
+std::filesystem::path writeCase(const std::string& name, const std::string& inlet) {
+    const auto folder = std::filesystem::path(CGDEM_TEST_TMP) / name;
+    std::filesystem::create_directories(folder);
+    std::ofstream(folder / "case.toml") << "[mesh]\nfile = \"" << CGDEM_SOURCE_DIR << "/cases/demo/demo.geo\"\n"
+        << "size = 0.01\nelements = \"hex\"\n\n"
+        << "[boundary.inlet]\n" << inlet << "\n"
+        << "[boundary.outlet]\ntype = \"pressure_outlet\"\n\n[boundary.walls]\ntype = \"wall\"\n\n"
+        << "[gas]\ndt = 5e-4\n\n"
+        << "[particles]\ndensity = 2523\ndiameter = 0.003\ncount = 600\ncount_of = \"parcels\"\n"
+        << "fill = \"box [0.002,0.002,0.002] [0.048,0.048,0.06]\"\nrestitution = 0.9\nyoungs_modulus = 1e6\n\n"
+        << "[coupling]\ndrag = \"gidaspow\"\n\n[time]\nend = 0.03\n";
+    return folder;
+}
+} // namespace
+
+TEST(CouplingContinuity, PerStepRelativeImbalanceOfCoupledRuns) {
+    for (const auto& [name, inlet] : {std::pair<std::string, std::string>{"closed", "type = \"wall\"\n"},
+                                      {"inflow", "type = \"velocity_inlet\"\nnormal_velocity = 1.0\n"}}) {
+        const CaseParams params = io::loadConfig(writeCase(name, inlet) / "case.toml");
+        graph::Simulation sim(params, io::loadCaseMesh(params));
+        sim.run(params.time.end);
+        const double worst = sim.state().summaryValues.at("conservation.gas_mass_imbalance_rel")();
+        std::printf("%s bottom: worst per-step relative continuity error %.3g over %ld steps\n", name.c_str(), worst,
+                    static_cast<long>(sim.state().step));
+        EXPECT_LE(worst, 1e-8) << name;
+    }
+}
