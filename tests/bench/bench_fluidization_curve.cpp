@@ -4,8 +4,10 @@
 // --down 1). Prints ΔP per level, U_mf from the intersection of the packed-bed branch (levels below
 // 0.7 m/s) with the plateau (U ≥ 1.5 × 0.84 m/s), the plateau error against the buoyancy-corrected bed
 // weight, and the wall time. The figures in the report came from
-//   bench_fluidization_curve --parcels 5100 --width 0.08 --youngs 1e6 --friction 0.05 --dt-gas 1e-3 --settle 0.15 \
-//       --average 0.1 --fill 0.35 --plateau-settle 0.2 --plateau-average 0.6
+//   bench_fluidization_curve --parcels 5100 --width 0.08 --youngs 1e6 --friction 0.05 --dt-gas 1e-3
+//       --settle 0.15 --average 0.1 --fill 0.35 --plateau-settle 0.2 --plateau-average 0.6
+// (143.7 s on one core of the loaded 2-core machine: U_mf 0.832 m/s, −1.0 %; plateau −2.1 % of W/A,
+// while the gas carries 98 % of the weight there: walls and distributor hold the rest).
 // Options: --parcels N --scale-factor L --width W --youngs E --friction F --dt-gas S --fill S --settle S
 //   --average S --plateau-settle S --plateau-average S --threads N --down 1
 #include <cstdio>
