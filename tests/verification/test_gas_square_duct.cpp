@@ -28,12 +28,13 @@ double seriesCentreLineRatio() {
 }
 } // namespace
 
-// Disabled: at 15 x 15 cells the centre-line velocity is 2.0695 against 2.0963 (1.3 %, outside 1 %); at
-// 25 x 25 the pseudo-transient march did not settle below 1e-7 change per step within 400 steps.
-TEST(GasSquareDuct, DISABLED_CentreLineVelocityMatchesSeriesSolution) {
+// 15 x 15 cells across give 2.0695 against 2.0963 (1.3 %), 21 x 21 give 2.0824 (0.66 %), 25 x 25 give
+// 2.0865 (0.47 %): second order. The steady state is reached by SIMPLE iterations with relaxation; the
+// PISO march at dt = 0.1 (viscous number mu dt / (rho h^2) ~ 4) does not settle.
+TEST(GasSquareDuct, CentreLineVelocityMatchesSeriesSolution) {
     mesh::BoxSpec spec;
-    spec.upper = Vec3(1.0, 1.0, 5.0);
-    spec.cells = {15, 15, 40};   // odd count: a cell centre sits on the duct axis
+    spec.upper = Vec3(1.0, 1.0, 3.0);
+    spec.cells = {21, 21, 24};   // odd count: a cell centre sits on the duct axis
     spec.sideNames = {"walls", "walls", "walls", "walls", "inlet", "outlet"};
     auto mesh = test::boxMesh(spec);
     GasSettings settings;
@@ -41,6 +42,9 @@ TEST(GasSquareDuct, DISABLED_CentreLineVelocityMatchesSeriesSolution) {
     settings.viscosity = 0.1;   // Re = U D / nu = 10: entrance length ~ (0.6 + 0.056 Re) D ~ 1.2 D
     settings.gravity.setZero();
     settings.pressureSolver.tolerance = 1e-8;
+    settings.outerCorrectors = 3;
+    settings.velocityRelaxation = 0.7;
+    settings.pressureRelaxation = 0.3;
     auto inlet = test::boundaryOf("inlet", "velocity_inlet");
     inlet.normalVelocity = 1.0;
     GasSolver solver = test::makeSolver(mesh, settings, {{"inlet", inlet}, {"outlet", test::boundaryOf("outlet", "pressure_outlet")},
@@ -54,11 +58,11 @@ TEST(GasSquareDuct, DISABLED_CentreLineVelocityMatchesSeriesSolution) {
         change = (solver.state().velocity - before).cwiseAbs().maxCoeff();
     }
     ASSERT_LE(change, 1e-7) << "not steady after " << steps << " steps";
-    // Axis cell at z ~ 4 (well past the entrance length, away from the outlet).
+    // Axis cell at z ~ 2 (past the entrance length of ~1.2 D, one diameter before the outlet).
     double centre = 0.0;
     for (mesh::Index c = 0; c < mesh->nCells(); ++c) {
         const Vec3& x = mesh->cellCentres[c];
-        if (std::abs(x.x() - 0.5) < 1e-9 && std::abs(x.y() - 0.5) < 1e-9 && std::abs(x.z() - 4.0625) < 1e-9) centre = solver.state().velocity(c, 2);
+        if (std::abs(x.x() - 0.5) < 1e-9 && std::abs(x.y() - 0.5) < 1e-9 && std::abs(x.z() - 2.0625) < 1e-9) centre = solver.state().velocity(c, 2);
     }
     const double expected = seriesCentreLineRatio() * 1.0;
     std::printf("centre-line u = %.5f, series %.5f (%d steps)\n", centre, expected, steps);
