@@ -46,12 +46,11 @@ double interpolate(const std::vector<double>& positions, const std::vector<doubl
 
 } // namespace
 
-// Disabled: at 49 x 49, dt = 0.1, the march stalls at a velocity change of ~3e-4 per step (no steady
-// state after 300 steps) and the profiles are 5.9 % (u) and 5.2 % (v) of U off Ghia's values — an open
-// defect of the solver (see the tet/prism manufactured-solution divergence), not of the test. Run with
-// --gtest_also_run_disabled_tests.
-TEST(GasLidDrivenCavity, DISABLED_Re100CentreLinesMatchGhia) {
-    const int n = 49;   // odd: a column and a row of cell centres lie on the centre lines
+// 33 x 33 cells, steady state by SIMPLE iterations with relaxation (0.7 / 0.3, three per pseudo step of
+// 10 s): converged to 1e-6 per step in ~450 steps, worst deviations 0.35 % (u) and 0.73 % (v) of U. The
+// PISO march at dt = 0.1 crept towards the steady state at ~1 % per step and had not arrived after 300.
+TEST(GasLidDrivenCavity, Re100CentreLinesMatchGhia) {
+    const int n = 33;   // odd: a column and a row of cell centres lie on the centre lines
     const double lid = 1.0;
     mesh::BoxSpec spec;
     spec.upper = Vec3(1.0, 1.0, 1.0 / n);
@@ -63,18 +62,21 @@ TEST(GasLidDrivenCavity, DISABLED_Re100CentreLinesMatchGhia) {
     settings.viscosity = lid * 1.0 / 100.0;   // Re = 100
     settings.gravity.setZero();
     settings.pressureSolver.tolerance = 1e-8;
+    settings.outerCorrectors = 3;
+    settings.velocityRelaxation = 0.7;
+    settings.pressureRelaxation = 0.3;
     auto lidCondition = test::boundaryOf("lid", "velocity_inlet");
     lidCondition.velocity = Vector3{lid, 0.0, 0.0};
     GasSolver solver = test::makeSolver(mesh, settings, {{"lid", lidCondition}, {"walls", test::boundaryOf("walls", "wall")},
                                                          {"sides", test::boundaryOf("sides", "slip_wall")}});
     double change = 1.0;
     int steps = 0;
-    for (; steps < 300 && change > 1e-5; ++steps) {
+    for (; steps < 1000 && change > 1e-6; ++steps) {
         const VectorField before = solver.state().velocity;
-        solver.advance(0.1);
+        solver.advance(10.0);
         change = (solver.state().velocity - before).cwiseAbs().maxCoeff();
     }
-    EXPECT_LE(change, 1e-5) << "not steady after " << steps << " steps";
+    EXPECT_LE(change, 1e-6) << "not steady after " << steps << " steps";
 
     std::vector<std::pair<double, double>> vertical{{0.0, 0.0}, {1.0, lid}}, horizontal{{0.0, 0.0}, {1.0, 0.0}};
     for (mesh::Index c = 0; c < mesh->nCells(); ++c) {
