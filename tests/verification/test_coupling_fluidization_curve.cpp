@@ -45,7 +45,7 @@ TEST(CouplingFluidizationCurve, MinimumFluidizationAndPlateau) {
     EXPECT_NEAR(figures.minimumFluidization, 0.84, 0.1 * 0.84);
     // The plateau level bubbles with a ΔP standard deviation of ~16 % of W/A and slug periods of a few
     // tenths of a second, so the mean of this 0.6 s window is uncertain by a few per cent: two variants of
-    // the gas face interpolation that agree to 1e-3 on the packed levels gave -0.8 % and -3.6 %. The suite therefore checks 5 %; VALIDATION's 2 % is a
+    // the gas solver's face weights for HbyA (full or local diagonal) gave -0.8 % and -3.6 %. The suite therefore checks 5 %; VALIDATION's 2 % is a
     // long-window figure of tests/bench/bench_fluidization_curve (-2.1 % over its window, reported in the
     // coupling issue's note).
     EXPECT_NEAR(figures.plateauError, 0.0, 0.05);
