@@ -16,6 +16,7 @@ list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 option(CGDEM_BUILD_TESTS "Build the test suite" ON)
 option(CGDEM_BUILD_BENCH "Build the benchmarks in tests/bench" ON)
 option(CGDEM_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(CGDEM_FUZZ "Build the libFuzzer targets in tests/fuzz (clang; every library instrumented)" OFF)
 
 find_package(TBB REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -35,9 +36,24 @@ if(CGDEM_SANITIZE)
   target_link_options(cgdem_warnings INTERFACE -fsanitize=address,undefined)
 endif()
 
+if(CGDEM_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "CGDEM_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  # Coverage feedback and the sanitizers in every library the targets reach; UBSan findings abort, so the
+  # fuzzer keeps the input. vptr checks are off: TBB, gmsh and VTK are gcc-built and lack clang's type info.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize=vptr -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize=vptr)
+endif()
+
 add_subdirectory(mesh)
 add_subdirectory(engine)
 add_subdirectory(io)
+
+if(CGDEM_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()
 
 if(CGDEM_BUILD_TESTS)
   enable_testing()

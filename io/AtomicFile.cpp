@@ -95,6 +95,14 @@ private:
 
 } // namespace
 
+void createOutputFolder(const std::filesystem::path& folder, std::string_view what) {
+    std::error_code error;
+    std::filesystem::create_directories(folder, error);
+    if (!error && !std::filesystem::is_directory(folder, error))
+        error = std::make_error_code(std::errc::not_a_directory);
+    if (error) throw OutputError(fmt::format("{}: cannot create the {}: {}", folder.string(), what, error.message()));
+}
+
 void writeFileAtomically(const std::filesystem::path& path, std::string_view contents) {
     TempFile temp(path);
     temp.write(contents);

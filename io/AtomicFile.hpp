@@ -18,6 +18,10 @@ public:
     using std::runtime_error::runtime_error;
 };
 
+// Creates `folder` and its parents if missing; throws OutputError "<folder>: cannot create the <what>:
+// <reason>" when it cannot (a path below a regular file, a read-only or full file system).
+void createOutputFolder(const std::filesystem::path& folder, std::string_view what = "output folder");
+
 // Writes `contents` to `path` atomically. Throws OutputError on any failure, leaving no temp file.
 void writeFileAtomically(const std::filesystem::path& path, std::string_view contents);
 

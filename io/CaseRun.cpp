@@ -65,6 +65,17 @@ bool crossed(double previous, double now, double interval) {
     return interval > 0.0 && std::floor(now / interval + 1e-9) > std::floor(previous / interval + 1e-9);
 }
 
+// The run log: appended to on a restart, started afresh otherwise. spdlog reports an unopenable file with
+// its own exception type; it becomes the OutputError every other unwritable output gives.
+std::shared_ptr<spdlog::sinks::basic_file_sink_mt> openLog(const std::filesystem::path& path, bool truncate) {
+    try {
+        return std::make_shared<spdlog::sinks::basic_file_sink_mt>(path.string(), truncate);
+    } catch (const spdlog::spdlog_ex& error) {
+        // spdlog's message ends with the operating system's reason.
+        throw OutputError(fmt::format("{}: cannot open the run log ({})", path.string(), error.what()));
+    }
+}
+
 // The run loop's own counters that a restart must continue with.
 struct OutputCounters {
     std::int32_t nextSnapshot = 0;
@@ -81,13 +92,10 @@ RunResult runCase(const CaseParams& caseParams, const RunOptions& options) {
 
     RunResult result;
     result.outDir = outputFolder(params, options);
-    std::error_code ec;
-    std::filesystem::create_directories(result.outDir, ec);
-    if (ec) throw OutputError(fmt::format("{}: cannot create the output folder: {}", result.outDir.string(), ec.message()));
+    createOutputFolder(result.outDir);
     writeFileAtomically(result.outDir / "case.resolved.toml", resolvedToml(params));
 
-    auto logger = std::make_shared<spdlog::logger>(
-        "cgdem", std::make_shared<spdlog::sinks::basic_file_sink_mt>((result.outDir / "log.txt").string(), !options.restartFrom.empty() ? false : true));
+    auto logger = std::make_shared<spdlog::logger>("cgdem", openLog(result.outDir / "log.txt", options.restartFrom.empty()));
     logger->flush_on(spdlog::level::info);
     logger->info("case {} from {}, {} threads", params.name, params.configFile.string(), threads);
 

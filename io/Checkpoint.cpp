@@ -1,5 +1,6 @@
 #include "io/Checkpoint.hpp"
 
+#include <algorithm>
 #include <cstring>
 #include <fstream>
 #include <iterator>
@@ -110,6 +111,40 @@ private:
     std::size_t position_ = 0;
 };
 
+// The whole file, after a look at its first bytes: a folder, a file of another kind or of another format
+// version is refused before anything is allocated for its size (a wrong path can name a huge file).
+std::string readImage(const std::filesystem::path& path) {
+    const std::string file = path.string();
+    auto fail = [&](const std::string& what) -> void { throw InputError(fmt::format("{}: {}", file, what)); };
+    std::error_code error;
+    if (std::filesystem::is_directory(path, error))
+        fail("is a folder; expected a checkpoint file (checkpoint_a.bin / checkpoint_b.bin of an earlier run)");
+    std::ifstream in(path, std::ios::binary);
+    if (!in) fail("cannot open (expected a checkpoint_a.bin / checkpoint_b.bin of an earlier run)");
+    const std::uintmax_t size = std::filesystem::file_size(path, error);
+    if (error) fail(fmt::format("cannot read the file size: {}", error.message()));
+    std::string head(std::min<std::uintmax_t>(size, sizeof(kMagic) + 4), '\0');
+    in.read(head.data(), static_cast<std::streamsize>(head.size()));
+    if (head.size() >= sizeof(kMagic) + 4 && std::memcmp(head.data(), kMagic, sizeof(kMagic)) == 0) {
+        std::uint32_t version = 0;
+        std::memcpy(&version, head.data() + sizeof(kMagic), 4);
+        if (version != kCheckpointVersion)
+            fail(fmt::format("checkpoint format version {}, this cgdem reads version {}", version, kCheckpointVersion));
+    } else if (head.size() < sizeof(kMagic) || std::memcmp(head.data(), kMagic, sizeof(kMagic)) != 0) {
+        fail("not a cgdem checkpoint (no CGDEMCKP magic at the start)");
+    }
+    std::string image;
+    try {
+        image.resize(static_cast<std::size_t>(size));
+    } catch (const std::exception&) {
+        fail(fmt::format("{} bytes: too large to load into memory", size));
+    }
+    in.seekg(0);
+    in.read(image.data(), static_cast<std::streamsize>(image.size()));
+    if (static_cast<std::uintmax_t>(in.gcount()) != size) fail(fmt::format("read error after {} of {} bytes", in.gcount(), size));
+    return image;
+}
+
 std::vector<std::string> lines(const std::string& text) {
     std::vector<std::string> out;
     std::istringstream in(text);
@@ -214,10 +249,7 @@ void writeCheckpoint(const std::filesystem::path& path, const graph::SimulationS
 
 CheckpointInfo readCheckpoint(const std::filesystem::path& path, graph::SimulationState& state, const std::string& physicsConfig) {
     const std::string file = path.string();
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw InputError(fmt::format("{}: cannot open (expected a checkpoint_a.bin / checkpoint_b.bin of an earlier run)", file));
-    std::string image((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    Reader reader(std::move(image), file);
+    Reader reader(readImage(path), file);
     const std::vector<Section> sections = reader.sections();
 
     // Layout: the three own sections, then exactly the registered ones in registration order.

@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "io/AtomicFile.hpp"
 #include "io/CaseMesh.hpp"
 #include "io/Config.hpp"
 #include "io/VtkWriter.hpp"
@@ -66,7 +67,7 @@ void reportMesh(const std::filesystem::path& caseOrMesh, const MeshReportOptions
                      {"target_cells", mesh::cellsPerCluster(mesh, clusterTarget)}};
 
     const std::filesystem::path outDir = options.outDir.empty() ? std::filesystem::path("out") / name : options.outDir;
-    std::filesystem::create_directories(outDir);
+    createOutputFolder(outDir);
     writeCellsVtu(outDir / "mesh.vtu", mesh,
                   {{"volume", 1, mesh.cellVolumes.data()},
                    {"non_orthogonality", 1, quality.cellNonOrthogonality.data()},

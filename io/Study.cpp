@@ -251,9 +251,7 @@ StudyResult runStudy(const StudyOptions& options, const VariantRunner& givenRunn
     if (caseName.extension() == ".toml") caseName = caseName.parent_path();
     if (!caseName.has_filename()) caseName = caseName.parent_path();
     result.outDir = options.outDir.empty() ? std::filesystem::path("out") / ("study_" + caseName.filename().string()) : options.outDir;
-    std::error_code ec;
-    std::filesystem::create_directories(result.outDir, ec);
-    if (ec) throw OutputError(fmt::format("{}: cannot create the study folder: {}", result.outDir.string(), ec.message()));
+    createOutputFolder(result.outDir, "study folder");
     const VariantRunner runner = givenRunner ? givenRunner : childProcessRunner(options);
 
     struct Row {
@@ -263,7 +261,7 @@ StudyResult runStudy(const StudyOptions& options, const VariantRunner& givenRunn
     std::vector<Row> rows;
     for (std::size_t k = 0; k < variants.size(); ++k) {
         const auto dir = result.outDir / variants[k].folder;
-        std::filesystem::create_directories(dir, ec);
+        createOutputFolder(dir, "variant folder");
         if (!options.quiet) std::cout << fmt::format("[{}/{}] {} ...", k + 1, variants.size(), variants[k].label) << std::flush;
         Row row;
         row.outcome = runner(variants[k], dir);

@@ -10,7 +10,7 @@ namespace cgdem::mesh {
 RawMesh makeBoxMesh(const BoxSpec& spec) {
     RawMesh raw;
     raw.source = "box mesh";
-    const auto [nx, ny, nz] = spec.cells;
+    const int nx = spec.cells[0], ny = spec.cells[1], nz = spec.cells[2];   // not a structured binding: clang 14 cannot capture those
     const Vec3 spacing = (spec.upper - spec.lower).cwiseQuotient(Vec3(nx, ny, nz));
     auto pointIndex = [&](int i, int j, int k) { return static_cast<Index>((k * (ny + 1) + j) * (nx + 1) + i); };
     std::mt19937 rng(spec.seed);

@@ -1,5 +1,6 @@
 #include "mesh/MshPrecheck.hpp"
 
+#include <algorithm>
 #include <array>
 #include <charconv>
 #include <cmath>
@@ -7,6 +8,7 @@
 #include <fstream>
 #include <limits>
 #include <optional>
+#include <string_view>
 #include <sstream>
 #include <vector>
 
@@ -23,6 +25,7 @@ struct Section {
     std::string name;
     std::uint64_t dataBegin = 0;
     std::uint64_t dataEnd = 0;
+    std::uint64_t dataLine = 0;   // 1-based line number of the first data line
     std::uint64_t span() const { return dataEnd - dataBegin; }
 };
 
@@ -88,6 +91,8 @@ public:
                 checkCount(section, "physical names", readCounts(section, 1, false)[0], minimumBytesPerPhysicalName);
             }
         }
+        if (!version4 && !summary.binary) checkAscii22(nodes, elements);
+        if (!version4 && summary.binary) checkBinary22(nodes, elements);
         return summary;
     }
 
@@ -118,6 +123,7 @@ private:
         bool atLineStart = true;
         std::uint64_t markerStart = 0;
 
+        std::uint64_t newlines = 0;   // before the character being looked at
         auto endMarker = [&](std::uint64_t dataBegin) {
             inMarker = false;
             while (!marker.empty() && (marker.back() == ' ' || marker.back() == '\t')) marker.pop_back();
@@ -128,7 +134,7 @@ private:
                     open.reset();
                 }
             } else if (!open && !marker.empty()) {
-                open = Section{marker, dataBegin, 0};
+                open = Section{marker, dataBegin, 0, newlines + 2};
             }
         };
 
@@ -153,6 +159,7 @@ private:
                     markerStart = offset + static_cast<std::uint64_t>(i);
                 }
                 atLineStart = ch == '\n';
+                if (atLineStart) ++newlines;
             }
             offset += static_cast<std::uint64_t>(got);
         }
@@ -258,6 +265,197 @@ private:
             fail(fmt::format("${} declares {} {}, but the section holds only {} bytes (at least {} per entry): the "
                              "file is truncated or corrupt",
                              section.name, count, what, section.span(), bytesEach));
+    }
+
+
+    // Lines of one section's data, read in bounded pieces; the line number follows along.
+    class Lines {
+    public:
+        Lines(Prescan& scan, const Section& section) : scan_(scan), at_(section.dataBegin), end_(section.dataEnd),
+                                                         line_(section.dataLine - 1) {}
+        bool next(std::string& text) {
+            text.clear();
+            if (at_ >= end_) return false;
+            constexpr std::uint64_t longest = 1 << 16;
+            for (;;) {
+                if (buffer_.empty()) buffer_ = scan_.readBytes(at_, std::min<std::uint64_t>(end_ - at_, 1 << 16));
+                if (buffer_.empty()) {   // a read error: end the section here
+                    at_ = end_;
+                    break;
+                }
+                const std::size_t newline = buffer_.find('\n');
+                const std::size_t take = newline == std::string::npos ? buffer_.size() : newline + 1;
+                text.append(buffer_, 0, newline == std::string::npos ? take : newline);
+                buffer_.erase(0, take);
+                at_ += take;
+                if (text.size() > longest) scan_.fail(fmt::format("line {} is longer than {} bytes; not a gmsh mesh line", line_ + 1, longest));
+                if (newline != std::string::npos || at_ >= end_) break;
+            }
+            ++line_;
+            if (!text.empty() && text.back() == '\r') text.pop_back();
+            return true;
+        }
+        std::uint64_t line() const { return line_; }
+
+    private:
+        Prescan& scan_;
+        std::uint64_t at_, end_, line_;
+        std::string buffer_;
+    };
+
+    static std::vector<std::string_view> fields(std::string_view text) {
+        std::vector<std::string_view> out;
+        std::size_t at = 0;
+        while (at < text.size()) {
+            while (at < text.size() && (text[at] == ' ' || text[at] == '\t')) ++at;
+            std::size_t end = at;
+            while (end < text.size() && text[end] != ' ' && text[end] != '\t') ++end;
+            if (end > at) out.push_back(text.substr(at, end - at));
+            at = end;
+        }
+        return out;
+    }
+    template <class T>
+    static bool parse(std::string_view text, T& value) {
+        const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+        return error == std::errc{} && end == text.data() + text.size();
+    }
+
+    // Nodes per element for the gmsh element types (reference manual, "MSH file format version 2",
+    // elm-type); 0 for a type this table does not know (gmsh then judges the line).
+    static int nodesOfType(int type) {
+        static const int counts[] = {0, 2, 3, 4, 4, 8, 6, 5, 3, 6, 9, 10, 27, 18, 14, 1, 8, 20, 15, 13};
+        return type >= 1 && type < static_cast<int>(std::size(counts)) ? counts[type] : 0;
+    }
+
+    // gmsh 2.2 ASCII reading stops at the first inconsistency with "Error loading" or "Wrong node index N",
+    // which names neither the line nor the element. This pass checks what those messages hide, with the
+    // file's line numbers: as many node and element lines as the headers declare, well-formed lines, and
+    // elements that name defined nodes. Memory grows with the lines present, not with declared counts.
+    void checkAscii22(const Section& nodes, const Section& elements) {
+        std::string text;
+        std::vector<std::uint64_t> tags;
+        {
+            Lines lines(*this, nodes);
+            std::uint64_t declared = 0;
+            if (lines.next(text) && !fields(text).empty()) parse(fields(text)[0], declared);
+            while (tags.size() < declared) {
+                if (!lines.next(text))
+                    failAt(lines.line() + 1, fmt::format("$Nodes declares {} nodes but lists only {} before $EndNodes",
+                                                         declared, tags.size()));
+                const auto f = fields(text);
+                std::uint64_t tag = 0;
+                double coordinate = 0.0;
+                if (f.size() != 4 || !parse(f[0], tag) || !parse(f[1], coordinate) || !parse(f[2], coordinate) ||
+                    !parse(f[3], coordinate))
+                    failAt(lines.line(), fmt::format("node line \"{}\" is malformed; expected \"tag x y z\" (node {} of {})",
+                                                     text.substr(0, 80), tags.size() + 1, declared));
+                tags.push_back(tag);
+            }
+            while (lines.next(text))
+                if (!fields(text).empty())
+                    failAt(lines.line(), fmt::format("$Nodes lists more nodes than the {} it declares", declared));
+        }
+        std::sort(tags.begin(), tags.end());
+        if (const auto twice = std::adjacent_find(tags.begin(), tags.end()); twice != tags.end())
+            fail(fmt::format("$Nodes defines node {} twice", *twice));
+
+        Lines lines(*this, elements);
+        std::uint64_t declared = 0, seen = 0;
+        if (lines.next(text) && !fields(text).empty()) parse(fields(text)[0], declared);
+        while (seen < declared) {
+            if (!lines.next(text))
+                failAt(lines.line() + 1, fmt::format("$Elements declares {} elements but lists only {} before "
+                                                     "$EndElements", declared, seen));
+            ++seen;
+            const auto f = fields(text);
+            std::uint64_t tag = 0, tagCount = 0;
+            int type = 0;
+            if (f.size() < 3 || !parse(f[0], tag) || !parse(f[1], type) || !parse(f[2], tagCount) || tagCount > f.size())
+                failAt(lines.line(), fmt::format("element line \"{}\" is malformed; expected \"tag type tag-count tags... "
+                                                 "nodes...\"", text.substr(0, 80)));
+            const int expected = nodesOfType(type);
+            if (expected == 0) continue;
+            const std::size_t first = 3 + static_cast<std::size_t>(tagCount);
+            if (f.size() != first + static_cast<std::size_t>(expected))
+                failAt(lines.line(), fmt::format("element {} of gmsh type {} lists {} nodes after its {} tags; expected {}",
+                                                 tag, type, f.size() < first ? 0 : f.size() - first, tagCount, expected));
+            for (std::size_t k = first; k < f.size(); ++k) {
+                std::uint64_t node = 0;
+                if (!parse(f[k], node) || !std::binary_search(tags.begin(), tags.end(), node))
+                    failAt(lines.line(), fmt::format("element {} references node {}, which $Nodes does not define", tag, f[k]));
+            }
+        }
+        while (lines.next(text))
+            if (!fields(text).empty())
+                failAt(lines.line(), fmt::format("$Elements lists more elements than the {} it declares", declared));
+    }
+
+
+    // The binary 2.2 counterpart of checkAscii22 (gmsh reference manual, "MSH file format version 2",
+    // binary): nodes are an int tag and three doubles; elements come in blocks, each an int header (type,
+    // count, tags per element) followed by count elements of one int tag, the tags and the nodes. Blocks must
+    // add up to the declared count within the section, and every element node must be defined.
+    void checkBinary22(const Section& nodes, const Section& elements) {
+        auto dataStart = [&](const Section& section) {
+            const std::string header = firstLine(section);
+            return section.dataBegin + header.size() + 1;
+        };
+        // Reads through a 1 MiB window, so a large mesh costs one read per MiB, not one per value.
+        std::string window;
+        std::uint64_t windowBegin = 0;
+        auto int32At = [&](std::uint64_t at) {
+            if (at < windowBegin || at + 4 > windowBegin + window.size()) {
+                window = readBytes(at, std::uint64_t{1} << 20);
+                windowBegin = at;
+            }
+            std::uint32_t value = 0;
+            if (at + 4 <= windowBegin + window.size()) std::memcpy(&value, window.data() + (at - windowBegin), 4);
+            if (swapBytes_) value = __builtin_bswap32(value);
+            return static_cast<std::int32_t>(value);
+        };
+        const std::uint64_t declaredNodes = readCounts(nodes, 1, false)[0];
+        std::vector<std::int64_t> tags;
+        tags.reserve(static_cast<std::size_t>(declaredNodes));   // bounded by checkCount: the bytes are there
+        for (std::uint64_t at = dataStart(nodes), k = 0; k < declaredNodes; ++k, at += 28) {
+            if (at + 28 > nodes.dataEnd)
+                fail(fmt::format("binary $Nodes declares {} nodes, but its data ends after {}", declaredNodes, k));
+            tags.push_back(int32At(at));
+        }
+        std::sort(tags.begin(), tags.end());
+        if (const auto twice = std::adjacent_find(tags.begin(), tags.end()); twice != tags.end())
+            fail(fmt::format("$Nodes defines node {} twice", *twice));
+
+        const std::uint64_t declared = readCounts(elements, 1, false)[0];
+        std::uint64_t at = dataStart(elements), seen = 0;
+        while (seen < declared) {
+            if (at + 12 > elements.dataEnd)
+                fail(fmt::format("binary $Elements declares {} elements, but its data ends after {}", declared, seen));
+            const std::int32_t type = int32At(at), count = int32At(at + 4), tagCount = int32At(at + 8);
+            at += 12;
+            const int perElement = nodesOfType(type);
+            if (perElement == 0) return;   // a type this check does not know: gmsh judges the rest
+            if (count <= 0 || tagCount < 0 || static_cast<std::uint64_t>(count) > declared - seen)
+                fail(fmt::format("binary $Elements block of {} elements of gmsh type {} with {} tags each does not fit the "
+                                 "{} elements declared ({} already read)", count, type, tagCount, declared, seen));
+            const std::uint64_t ints = 1 + static_cast<std::uint64_t>(tagCount) + static_cast<std::uint64_t>(perElement);
+            if (static_cast<std::uint64_t>(count) * ints * 4 > elements.dataEnd - at)
+                fail(fmt::format("binary $Elements block of {} elements of gmsh type {} needs {} bytes, but only {} "
+                                 "remain before $EndElements", count, type, static_cast<std::uint64_t>(count) * ints * 4,
+                                 elements.dataEnd - at));
+            for (std::int32_t e = 0; e < count; ++e, at += ints * 4) {
+                for (int n = 0; n < perElement; ++n) {
+                    const std::int32_t node = int32At(at + 4 * (1 + static_cast<std::uint64_t>(tagCount) + n));
+                    if (!std::binary_search(tags.begin(), tags.end(), node))
+                        fail(fmt::format("element {} references node {}, which $Nodes does not define", int32At(at), node));
+                }
+            }
+            seen += static_cast<std::uint64_t>(count);
+        }
+    }
+
+    [[noreturn]] void failAt(std::uint64_t line, const std::string& what) const {
+        throw InputError(fmt::format("{}:{}: {}", name_, line, what));
     }
 
     std::filesystem::path file_;

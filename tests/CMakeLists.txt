@@ -1,7 +1,7 @@
 include(GoogleTest)
 # One executable per test file (tests/<family>/<name>.cpp -> <family>_<name>), so adding a test needs no
 # edit here and one broken file does not stop the others from building.
-foreach(family unit verification stability)
+foreach(family unit verification stability input)
   file(GLOB _sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${family}/*.cpp)
   foreach(src ${_sources})
     get_filename_component(name ${src} NAME_WE)

@@ -40,6 +40,19 @@ template <class T>
 std::vector<T> readVector(std::istream& in, std::uint64_t maxCount = std::uint64_t(1) << 40) {
     const auto count = read<std::uint64_t>(in);
     if (count > maxCount) throw std::runtime_error("checkpoint section holds an implausible array length");
+    // A length beyond the bytes left in the section is refused before the array is allocated (a corrupt
+    // length would otherwise allocate, and zero-fill, terabytes).
+    const auto here = in.tellg();
+    if (here >= 0 && in.seekg(0, std::ios::end)) {
+        const auto end = in.tellg();
+        in.seekg(here);
+        const auto left = static_cast<std::uint64_t>(end - here);
+        if (count > left / sizeof(T))
+            throw std::runtime_error("checkpoint section holds an array of " + std::to_string(count) + " entries of " +
+                                     std::to_string(sizeof(T)) + " bytes, but only " + std::to_string(left) +
+                                     " bytes remain");
+    }
+    in.clear();
     std::vector<T> values(static_cast<std::size_t>(count));
     if (!in.read(reinterpret_cast<char*>(values.data()), static_cast<std::streamsize>(count * sizeof(T))))
         throw std::runtime_error("checkpoint section ends early");
