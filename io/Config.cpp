@@ -602,8 +602,9 @@ OutputParams readOutput(Section& section, std::vector<Section>& probeSections, s
         entry.expectAllTaken();
         claim(entry, drop.name);
         for (const auto& [keyName, probeName] : {std::pair{"from", drop.from}, std::pair{"to", drop.to}}) {
+            const std::string& wanted = probeName;   // clang 14 cannot capture a structured binding
             const bool known = std::any_of(output.probes.begin(), output.probes.end(),
-                                           [&](const ProbeParams& probe) { return probe.name == probeName; });
+                                           [&](const ProbeParams& probe) { return probe.name == wanted; });
             if (!known) {
                 std::vector<std::string> names;
                 for (const auto& probe : output.probes) names.push_back(probe.name);
@@ -666,6 +667,8 @@ toml::table parseText(const std::string& text, const std::string& display) {
 using Values = std::map<std::string, ConfigValue>;
 
 Values meshValues(const MeshParams& mesh) {
+    // size and elements apply to .geo files only; the reader refuses them for a .msh.
+    if (mesh.file.extension() == ".msh") return {{"file", mesh.file.generic_string()}, {"renumber", mesh.renumber}};
     return {{"file", mesh.file.generic_string()}, {"size", mesh.size}, {"elements", mesh.elements}, {"renumber", mesh.renumber}};
 }
 

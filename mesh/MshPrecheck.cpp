@@ -93,6 +93,7 @@ public:
         }
         if (!version4 && !summary.binary) checkAscii22(nodes, elements);
         if (!version4 && summary.binary) checkBinary22(nodes, elements);
+        if (version4) checkBlocks41(nodes, elements, summary.binary);
         return summary;
     }
 
@@ -391,6 +392,111 @@ private:
                 failAt(lines.line(), fmt::format("$Elements lists more elements than the {} it declares", declared));
     }
 
+
+
+    // Binary values through a 1 MiB window of the file, so a large mesh costs one read per MiB.
+    class Window {
+    public:
+        explicit Window(Prescan& scan) : scan_(scan) {}
+        template <class T>
+        T at(std::uint64_t offset) {
+            if (offset < begin_ || offset + sizeof(T) > begin_ + bytes_.size()) {
+                bytes_ = scan_.readBytes(offset, std::uint64_t{1} << 20);
+                begin_ = offset;
+            }
+            T value{};
+            if (offset + sizeof(T) <= begin_ + bytes_.size()) std::memcpy(&value, bytes_.data() + (offset - begin_), sizeof(T));
+            if (scan_.swapBytes_) {
+                if constexpr (sizeof(T) == 4) value = static_cast<T>(__builtin_bswap32(static_cast<std::uint32_t>(value)));
+                if constexpr (sizeof(T) == 8) value = static_cast<T>(__builtin_bswap64(static_cast<std::uint64_t>(value)));
+            }
+            return value;
+        }
+
+    private:
+        Prescan& scan_;
+        std::string bytes_;
+        std::uint64_t begin_ = 0;
+    };
+
+    // gmsh 4.1 trusts the count in each entity block header of $Nodes and $Elements and allocates for it
+    // (a corrupt block count of 10^9 made gmsh 4.8 ask for 9 GB: found by tests/fuzz/fuzz_msh). The blocks
+    // must add up to the section header's total, which checkCount has bounded by the section's bytes, and
+    // each block must fit in the bytes that remain.
+    void checkBlocks41(const Section& nodes, const Section& elements, bool binary) {
+        const std::uint64_t nodeBlocks = readCounts(nodes, 4, binary)[0], nodeTotal = readCounts(nodes, 4, binary)[1];
+        const std::uint64_t elementBlocks = readCounts(elements, 4, binary)[0], elementTotal = readCounts(elements, 4, binary)[1];
+        auto tooMany = [&](const Section& section, std::uint64_t block, std::uint64_t count, std::uint64_t seen,
+                           std::uint64_t total) {
+            fail(fmt::format("${} block {} declares {} entries, more than the {} left of the {} its header declares",
+                             section.name, block + 1, count, total - seen, total));
+        };
+        if (binary) {
+            Window window(*this);
+            std::uint64_t at = nodes.dataBegin + 32, seen = 0;
+            for (std::uint64_t block = 0; block < nodeBlocks; ++block) {
+                if (at + 20 > nodes.dataEnd) fail(fmt::format("binary $Nodes ends inside the header of block {}", block + 1));
+                const auto dim = window.at<std::int32_t>(at);
+                const auto parametric = window.at<std::int32_t>(at + 8);
+                const auto count = window.at<std::uint64_t>(at + 12);
+                at += 20;
+                if (count > nodeTotal - seen) tooMany(nodes, block, count, seen, nodeTotal);
+                const std::uint64_t doubles = 3 + (parametric != 0 && dim > 0 ? static_cast<std::uint64_t>(std::min(dim, 3)) : 0);
+                const std::uint64_t bytes = count * (8 + 8 * doubles);
+                if (bytes > nodes.dataEnd - at)
+                    fail(fmt::format("binary $Nodes block {} of {} nodes needs {} bytes, but only {} remain", block + 1,
+                                     count, bytes, nodes.dataEnd - at));
+                at += bytes;
+                seen += count;
+            }
+            at = elements.dataBegin + 32;
+            seen = 0;
+            for (std::uint64_t block = 0; block < elementBlocks; ++block) {
+                if (at + 20 > elements.dataEnd)
+                    fail(fmt::format("binary $Elements ends inside the header of block {}", block + 1));
+                const auto type = window.at<std::int32_t>(at + 8);
+                const auto count = window.at<std::uint64_t>(at + 12);
+                at += 20;
+                if (count > elementTotal - seen) tooMany(elements, block, count, seen, elementTotal);
+                const int perElement = nodesOfType(type);
+                if (perElement == 0) return;   // a type this check does not know: gmsh judges the rest
+                const std::uint64_t bytes = count * 8 * (1 + static_cast<std::uint64_t>(perElement));
+                if (bytes > elements.dataEnd - at)
+                    fail(fmt::format("binary $Elements block {} of {} elements of gmsh type {} needs {} bytes, but only {} "
+                                     "remain", block + 1, count, type, bytes, elements.dataEnd - at));
+                at += bytes;
+                seen += count;
+            }
+            return;
+        }
+        // ASCII: a block header line "dim tag parametric count" (nodes) or "dim tag type count" (elements),
+        // then its lines; only the headers are parsed here.
+        std::string text;
+        for (const Section* section : {&nodes, &elements}) {
+            const bool isNodes = section == &nodes;
+            const std::uint64_t blocks = isNodes ? nodeBlocks : elementBlocks, total = isNodes ? nodeTotal : elementTotal;
+            Lines lines(*this, *section);
+            lines.next(text);   // the section header, read by readCounts
+            std::uint64_t seen = 0;
+            for (std::uint64_t block = 0; block < blocks; ++block) {
+                if (!lines.next(text))
+                    failAt(lines.line() + 1, fmt::format("${} ends before block {} of {}", section->name, block + 1, blocks));
+                const auto f = fields(text);
+                int dim = 0, flag = 0;
+                std::uint64_t count = 0;
+                if (f.size() != 4 || !parse(f[0], dim) || !parse(f[2], flag) || !parse(f[3], count))
+                    failAt(lines.line(), fmt::format("${} block header \"{}\" is malformed; expected four integers",
+                                                     section->name, text.substr(0, 80)));
+                if (count > total - seen) tooMany(*section, block, count, seen, total);
+                const std::uint64_t skip = isNodes ? 2 * count : count;   // node tags, then coordinates
+                for (std::uint64_t k = 0; k < skip; ++k)
+                    if (!lines.next(text))
+                        failAt(lines.line() + 1, fmt::format("${} ends inside block {} ({} entries declared)",
+                                                             section->name, block + 1, count));
+                seen += count;
+            }
+        }
+    }
 
     // The binary 2.2 counterpart of checkAscii22 (gmsh reference manual, "MSH file format version 2",
     // binary): nodes are an int tag and three doubles; elements come in blocks, each an int header (type,

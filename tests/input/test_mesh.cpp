@@ -179,6 +179,10 @@ std::vector<BadMesh> badMeshes() {
         {"absurd_physical_names", replaced(t, "$PhysicalNames\n2\n", "$PhysicalNames\n4000000000\n"),
          {"$PhysicalNames declares 4000000000 physical names"}},
         {"absurd_v41_nodes", replaced(kTet41, "1 4 1 4\n3 1 0 4", "1 4000000 1 4000000\n3 1 0 4000000"), {"4000000 nodes"}},
+        {"absurd_v41_block_count", replaced(kTet41, "3 1 0 4\n", "3 1 0 4000000\n"),
+         {"$Nodes block 1 declares 4000000 entries, more than the 4 left of the 4 its header declares"}},
+        {"absurd_v41_element_block", replaced(kTet41, "3 1 4 1\n", "3 1 4 100000\n"),
+         {"$Elements block 2 declares 100000 entries, more than the 1 left of the 5 its header declares"}},
         {"absurd_v41_entities", replaced(kTet41, "0 0 1 1\n", "0 0 1 100000000\n"), {"$Entities declares"}},
         {"negative_count", replaced(t, "$Nodes\n4\n", "$Nodes\n-4\n"), {"$Nodes header \"-4\" is malformed"}},
         // Cells the solver cannot use.
@@ -231,6 +235,17 @@ TEST(GoodMesh, TheBasesOfTheBatteryPass) {
         EXPECT_EQ(outcome.exitCode, 0) << name << ": " << outcome.err;
         EXPECT_THAT(outcome.out, ::testing::HasSubstr("1 cells, 4 faces (0 internal), volume 0.166667 m3")) << name;
     }
+}
+
+// Inputs found by tests/fuzz/fuzz_msh, kept as files in tests/input/data.
+TEST(FuzzFindings, RefusedBeforeGmshAllocatesForThem) {
+    const fs::path data = fs::path(CGDEM_SOURCE_DIR) / "tests/input/data";
+    // A binary 4.1 mesh whose node block 6 declares 1172926977 nodes: gmsh 4.8 asked for 9.4 GB.
+    const fs::path file = data / "fuzz_v41_binary_block_count.msh";
+    expectRefused(runCgdem("mesh " + shellQuote(file.string()) + " --out " + shellQuote((kTmp / "fuzz_out").string()),
+                           {.seconds = 30, .virtualMemoryKiB = 2L << 20}),
+                  {"error: " + file.string() + ": $Nodes block 6 declares 1172926977 entries, more than the 76 left of the 81"},
+                  "fuzz_v41_binary_block_count");
 }
 
 TEST(BadMeshFile, MissingFileOrFolderNamedAsMesh) {

@@ -288,6 +288,18 @@ TEST(Config, ResolvedTomlRoundTripsExactly) {
     EXPECT_EQ(comparable(loadConfig(writeFile(dir, "sparse_resolved.toml", sparseResolved))), comparable(sparse));
 }
 
+// Found by fuzzing (tests/fuzz/fuzz_config): the resolved config of a .msh case wrote mesh.size and
+// mesh.elements, which the reader refuses for a .msh, so case.resolved.toml of such a run did not load.
+TEST(Config, ResolvedTomlOfAMshCaseLoads) {
+    const fs::path dir = scratch();
+    const CaseParams original = loadConfig(writeFile(dir, "msh.toml", "[mesh]\nfile = \"bed.msh\"\nrenumber = true\n"));
+    const std::string resolved = resolvedToml(original);
+    EXPECT_EQ(resolved.find("size ="), std::string::npos) << resolved;
+    const CaseParams reloaded = loadConfig(writeFile(dir, "msh_resolved.toml", resolved));
+    EXPECT_EQ(resolvedToml(reloaded), resolved);
+    EXPECT_TRUE(reloaded.mesh.renumber);
+}
+
 TEST(Config, ResolvedTomlWritesEveryApplicableKey) {
     const fs::path dir = scratch();
     const auto resolved = toml::parse(resolvedToml(loadConfig(writeFile(dir, "case.toml", fullConfig))));

@@ -307,7 +307,7 @@ TEST(GmshReader, RefusesBadMeshes) {
                   "$Nodes");
     expectRefused(writeFile("undefined_node.msh",
                             format22 + unitTetNodes + "$Elements\n1\n1 4 2 1 1 1 2 3 9\n$EndElements\n"),
-                  "Wrong node index 9");
+                  "element 1 references node 9, which $Nodes does not define");
     expectRefused(writeFile("nan.msh", format22 + "$Nodes\n4\n1 0 0 0\n2 1 0 0\n3 0 1 0\n4 0 0 nan\n$EndNodes\n"
                                                   "$Elements\n1\n1 4 2 1 1 1 2 3 4\n$EndElements\n"),
                   "node 4 has a non-finite coordinate (0, 0, nan)");
