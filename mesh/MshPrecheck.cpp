@@ -94,6 +94,15 @@ public:
         if (!version4 && !summary.binary) checkAscii22(nodes, elements);
         if (!version4 && summary.binary) checkBinary22(nodes, elements);
         if (version4) checkBlocks41(nodes, elements, summary.binary);
+        for (const Section& section : sections) {
+            if (section.name == "Entities" && version4) checkEntities41(section, summary.binary);
+            // Sections gmsh parses (and sizes from their own counts) but a cgdem case never needs.
+            for (const char* unchecked : {"PartitionedEntities", "Periodic", "GhostElements", "Parametrizations",
+                                          "NodeData", "ElementData", "ElementNodeData", "InterpolationScheme"})
+                if (section.name == unchecked)
+                    fail(fmt::format("${} section: cgdem reads unpartitioned meshes without periodic links or data "
+                                     "(expected $MeshFormat, $PhysicalNames, $Entities, $Nodes, $Elements)", section.name));
+        }
         return summary;
     }
 
@@ -494,6 +503,56 @@ private:
                         failAt(lines.line() + 1, fmt::format("${} ends inside block {} ({} entries declared)",
                                                              section->name, block + 1, count));
                 seen += count;
+            }
+        }
+    }
+
+
+    // $Entities of a 4.1 file (reference manual, "MSH file format"): points "tag x y z nPhysical
+    // physicals..."; curves, surfaces and volumes "tag 6 box coordinates nPhysical physicals... nBounding
+    // bounding...". gmsh sizes its arrays from nPhysical and nBounding (a corrupt count made it ask for
+    // 8 TB: found by tests/fuzz/fuzz_msh), so each count must fit in what the entity's line or bytes hold.
+    void checkEntities41(const Section& section, bool binary) {
+        const std::vector<std::uint64_t> counts = readCounts(section, 4, binary);
+        auto refuse = [&](std::uint64_t entity, const char* what, std::uint64_t count) {
+            fail(fmt::format("$Entities entity {} declares {} {}, more than its data holds", entity + 1, count, what));
+        };
+        if (binary) {
+            Window window(*this);
+            std::uint64_t at = section.dataBegin + 32, entity = 0;
+            for (int dim = 0; dim < 4; ++dim) {
+                for (std::uint64_t k = 0; k < counts[static_cast<std::size_t>(dim)]; ++k, ++entity) {
+                    at += 4 + 8 * (dim == 0 ? 3 : 6);
+                    for (int list = 0; list < (dim == 0 ? 1 : 2); ++list) {
+                        if (at + 8 > section.dataEnd) fail(fmt::format("binary $Entities ends inside entity {}", entity + 1));
+                        const auto count = window.at<std::uint64_t>(at);
+                        at += 8;
+                        if (count > (section.dataEnd - at) / 4) refuse(entity, list == 0 ? "physical tags" : "bounding entities", count);
+                        at += 4 * count;
+                    }
+                }
+            }
+            return;
+        }
+        Lines lines(*this, section);
+        std::string text;
+        lines.next(text);
+        std::uint64_t entity = 0;
+        for (int dim = 0; dim < 4; ++dim) {
+            for (std::uint64_t k = 0; k < counts[static_cast<std::size_t>(dim)]; ++k, ++entity) {
+                if (!lines.next(text)) failAt(lines.line() + 1, fmt::format("$Entities ends before entity {}", entity + 1));
+                const auto f = fields(text);
+                std::size_t at = 1 + (dim == 0 ? 3 : 6);
+                for (int list = 0; list < (dim == 0 ? 1 : 2); ++list) {
+                    std::uint64_t count = 0;
+                    if (at >= f.size() || !parse(f[at], count))
+                        failAt(lines.line(), fmt::format("$Entities line \"{}\" is malformed", text.substr(0, 80)));
+                    if (count > f.size() - at - 1)
+                        failAt(lines.line(), fmt::format("$Entities entity {} declares {} {}, but its line lists {}", entity + 1,
+                                                         count, list == 0 ? "physical tags" : "bounding entities",
+                                                         f.size() - at - 1));
+                    at += 1 + static_cast<std::size_t>(count);
+                }
             }
         }
     }

@@ -183,6 +183,10 @@ std::vector<BadMesh> badMeshes() {
          {"$Nodes block 1 declares 4000000 entries, more than the 4 left of the 4 its header declares"}},
         {"absurd_v41_element_block", replaced(kTet41, "3 1 4 1\n", "3 1 4 100000\n"),
          {"$Elements block 2 declares 100000 entries, more than the 1 left of the 5 its header declares"}},
+        {"v41_entity_count_beyond_line", replaced(kTet41, "1 0 0 0 1 1 1 1 1 0\n", "1 0 0 0 1 1 1 5 1 0\n"),
+         {"mesh.msh:10: $Entities entity 1 declares 5 physical tags, but its line lists 3"}},
+        {"periodic_section", kTetMsh + "$Periodic\n1\n2 1 2\n0\n$EndPeriodic\n",
+         {"$Periodic section: cgdem reads unpartitioned meshes without periodic links or data"}},
         {"absurd_v41_entities", replaced(kTet41, "0 0 1 1\n", "0 0 1 100000000\n"), {"$Entities declares"}},
         {"negative_count", replaced(t, "$Nodes\n4\n", "$Nodes\n-4\n"), {"$Nodes header \"-4\" is malformed"}},
         // Cells the solver cannot use.
@@ -246,6 +250,13 @@ TEST(FuzzFindings, RefusedBeforeGmshAllocatesForThem) {
                            {.seconds = 30, .virtualMemoryKiB = 2L << 20}),
                   {"error: " + file.string() + ": $Nodes block 6 declares 1172926977 entries, more than the 76 left of the 81"},
                   "fuzz_v41_binary_block_count");
+    // A binary 4.1 mesh whose surface entity 25 declares 2^41 bounding curves: gmsh 4.8 asked for 8 TB.
+    const fs::path entities = data / "fuzz_v41_binary_entity_count.msh";
+    expectRefused(runCgdem("mesh " + shellQuote(entities.string()) + " --out " + shellQuote((kTmp / "fuzz_out").string()),
+                           {.seconds = 30, .virtualMemoryKiB = 2L << 20}),
+                  {"error: " + entities.string() + ": $Entities entity 25 declares 2199023255805 bounding entities, more "
+                   "than its data holds"},
+                  "fuzz_v41_binary_entity_count");
 }
 
 TEST(BadMeshFile, MissingFileOrFolderNamedAsMesh) {
