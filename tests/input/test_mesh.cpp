@@ -184,7 +184,7 @@ std::vector<BadMesh> badMeshes() {
         {"absurd_v41_element_block", replaced(kTet41, "3 1 4 1\n", "3 1 4 100000\n"),
          {"$Elements block 2 declares 100000 entries, more than the 1 left of the 5 its header declares"}},
         {"v41_entity_count_beyond_line", replaced(kTet41, "1 0 0 0 1 1 1 1 1 0\n", "1 0 0 0 1 1 1 5 1 0\n"),
-         {"mesh.msh:10: $Entities entity 1 declares 5 physical tags, but its line lists 3"}},
+         {"mesh.msh:10: $Entities entity 1 declares 5 physical tags, but its line lists 2"}},
         {"periodic_section", kTetMsh + "$Periodic\n1\n2 1 2\n0\n$EndPeriodic\n",
          {"$Periodic section: cgdem reads unpartitioned meshes without periodic links or data"}},
         {"absurd_v41_entities", replaced(kTet41, "0 0 1 1\n", "0 0 1 100000000\n"), {"$Entities declares"}},
