@@ -443,6 +443,7 @@ private:
         if (binary) {
             Window window(*this);
             std::uint64_t at = nodes.dataBegin + 32, seen = 0;
+            std::vector<std::uint64_t> tags;   // grows with the nodes present, which checkCount bounded
             for (std::uint64_t block = 0; block < nodeBlocks; ++block) {
                 if (at + 20 > nodes.dataEnd) fail(fmt::format("binary $Nodes ends inside the header of block {}", block + 1));
                 const auto dim = window.at<std::int32_t>(at);
@@ -455,9 +456,13 @@ private:
                 if (bytes > nodes.dataEnd - at)
                     fail(fmt::format("binary $Nodes block {} of {} nodes needs {} bytes, but only {} remain", block + 1,
                                      count, bytes, nodes.dataEnd - at));
+                for (std::uint64_t k = 0; k < count; ++k) tags.push_back(window.at<std::uint64_t>(at + 8 * k));
                 at += bytes;
                 seen += count;
             }
+            std::sort(tags.begin(), tags.end());
+            if (const auto twice = std::adjacent_find(tags.begin(), tags.end()); twice != tags.end())
+                fail(fmt::format("$Nodes defines node {} twice", *twice));
             at = elements.dataBegin + 32;
             seen = 0;
             for (std::uint64_t block = 0; block < elementBlocks; ++block) {
@@ -473,6 +478,17 @@ private:
                 if (bytes > elements.dataEnd - at)
                     fail(fmt::format("binary $Elements block {} of {} elements of gmsh type {} needs {} bytes, but only {} "
                                      "remain", block + 1, count, type, bytes, elements.dataEnd - at));
+                // gmsh 4.8 looks binary node tags up without a range check and crashes on an undefined one
+                // (found by tests/fuzz/fuzz_msh).
+                for (std::uint64_t e = 0; e < count; ++e) {
+                    const std::uint64_t element = at + 8 * e * (1 + static_cast<std::uint64_t>(perElement));
+                    for (int n = 1; n <= perElement; ++n) {
+                        const auto node = window.at<std::uint64_t>(element + 8 * static_cast<std::uint64_t>(n));
+                        if (!std::binary_search(tags.begin(), tags.end(), node))
+                            fail(fmt::format("element {} references node {}, which $Nodes does not define",
+                                             window.at<std::uint64_t>(element), node));
+                    }
+                }
                 at += bytes;
                 seen += count;
             }

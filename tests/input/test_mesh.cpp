@@ -257,6 +257,13 @@ TEST(FuzzFindings, RefusedBeforeGmshAllocatesForThem) {
                   {"error: " + entities.string() + ": $Entities entity 25 declares 2199023255805 bounding entities, more "
                    "than its data holds"},
                   "fuzz_v41_binary_entity_count");
+    // A binary 4.1 element naming node 2147483715, which does not exist: gmsh 4.8 crashed (SIGSEGV in
+    // GModel::getMeshVertexByTag); cgdem died with exit code 139.
+    const fs::path segv = data / "fuzz_v41_binary_undefined_node_segv.msh";
+    expectRefused(runCgdem("mesh " + shellQuote(segv.string()) + " --out " + shellQuote((kTmp / "fuzz_out").string()),
+                           {.seconds = 30, .virtualMemoryKiB = 2L << 20}),
+                  {"error: " + segv.string() + ": element 74 references node 2147483715, which $Nodes does not define"},
+                  "fuzz_v41_binary_undefined_node_segv");
 }
 
 TEST(BadMeshFile, MissingFileOrFolderNamedAsMesh) {
