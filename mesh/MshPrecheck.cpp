@@ -93,7 +93,6 @@ public:
         }
         if (!version4 && !summary.binary) checkAscii22(nodes, elements);
         if (!version4 && summary.binary) checkBinary22(nodes, elements);
-        if (version4) checkBlocks41(nodes, elements, summary.binary);
         for (const Section& section : sections) {
             if (section.name == "Entities" && version4) checkEntities41(section, summary.binary);
             // Sections gmsh parses (and sizes from their own counts) but a cgdem case never needs.
@@ -103,6 +102,7 @@ public:
                     fail(fmt::format("${} section: cgdem reads unpartitioned meshes without periodic links or data "
                                      "(expected $MeshFormat, $PhysicalNames, $Entities, $Nodes, $Elements)", section.name));
         }
+        if (version4) checkBlocks41(nodes, elements, summary.binary);   // after $Entities, as in the file
         return summary;
     }
 
