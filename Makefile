@@ -32,9 +32,11 @@ test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS) --timeout 900
 
 # libFuzzer + ASan/UBSan on the config reader, the .msh path and the checkpoint reader: FUZZ_SECONDS per
-# target, starting from the committed seeds (tests/fuzz/corpus/<target>, read only); new inputs go to
+# target (0: replay the corpus once), starting from the committed seeds (tests/fuzz/corpus/<target>, read
+# only); new inputs go to
 # $(FUZZ_BUILD)/corpus/<target>, crashes to $(FUZZ_BUILD)/crash-* (turn each into a test in tests/input).
-# gmsh keeps allocations past finalize, so leak checking is off for the .msh target only.
+# gmsh 4.8 leaks the elements it had read when it fails on a .msh 2.2 file (GModel::_readMSH2), so leak
+# checking is off for the .msh target only.
 fuzz: deps
 	cmake -S . -B $(FUZZ_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ -DCGDEM_FUZZ=ON \
 	  -DCGDEM_BUILD_TESTS=OFF -DCGDEM_BUILD_BENCH=OFF
@@ -44,7 +46,8 @@ fuzz: deps
 	  leaks=1; [ $$t = msh ] && leaks=0; \
 	  echo "fuzz_$$t: $(FUZZ_SECONDS) s"; \
 	  ASAN_OPTIONS=detect_leaks=$$leaks UBSAN_OPTIONS=print_stacktrace=1 \
-	    $(FUZZ_BUILD)/tests/fuzz/fuzz_$$t -max_total_time=$(FUZZ_SECONDS) -timeout=20 -rss_limit_mb=4096 \
+	    $(FUZZ_BUILD)/tests/fuzz/fuzz_$$t $(if $(filter 0,$(FUZZ_SECONDS)),-runs=0,-max_total_time=$(FUZZ_SECONDS)) \
+	    -timeout=20 -rss_limit_mb=4096 \
 	    -artifact_prefix=$(FUZZ_BUILD)/ -print_final_stats=1 $(FUZZ_BUILD)/corpus/$$t tests/fuzz/corpus/$$t || exit 1; \
 	done
 

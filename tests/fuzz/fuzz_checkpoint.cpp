@@ -94,7 +94,10 @@ std::string withChecksums(std::string bytes) {
 void readGuarded(const std::filesystem::path& file) {
     try {
         readInto(file);
-    } catch (const InputError&) {
+        if (std::getenv("CGDEM_FUZZ_VERBOSE")) std::fprintf(stderr, "%s: restored\n", file.c_str());
+    } catch (const InputError& error) {
+        // CGDEM_FUZZ_VERBOSE=1 shows why an input was refused (e.g. to see that a seed is accepted).
+        if (std::getenv("CGDEM_FUZZ_VERBOSE")) std::fprintf(stderr, "%s\n", error.what());
     } catch (const std::exception& error) {
         fuzz::defect("not an InputError", &error);
     }
