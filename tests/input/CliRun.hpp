@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
 #include <cstdio>
@@ -54,8 +55,9 @@ inline std::string shellQuote(const std::string& text) {
 
 // `arguments` are shell words (quote paths with shellQuote when they may hold spaces).
 inline Outcome runCgdem(const std::string& arguments, const Limits& limits = {}) {
+    // ctest runs the tests of one file as parallel processes: the stderr file is per process and call.
     static int counter = 0;
-    const fs::path errFile = kTmp / ("stderr_" + std::to_string(counter++) + ".txt");
+    const fs::path errFile = kTmp / ("stderr_" + std::to_string(::getpid()) + "_" + std::to_string(counter++) + ".txt");
     fs::create_directories(kTmp);
     // SIGXFSZ is ignored so that a file-size limit makes write() fail with EFBIG instead of killing the
     // process (an ignored signal stays ignored across exec). No core files from a crash.

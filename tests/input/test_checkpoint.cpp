@@ -101,8 +101,10 @@ Section& sectionNamed(Image& image, const std::string& name) {
 
 class CheckpointInput : public ::testing::Test {
 protected:
-    static void SetUpTestSuite() {
-        dir_ = makeCase("checkpoint_case", kCase);
+    // Per test, not per suite: ctest runs each test as its own process, in parallel, so each makes its
+    // own case folder and good checkpoint (a run of under a second).
+    void SetUp() override {
+        dir_ = makeCase(std::string("checkpoint_") + ::testing::UnitTest::GetInstance()->current_test_info()->name(), kCase);
         write(dir_ / "tall.msh", kTallTet);
         const Outcome first = runCgdem("run " + shellQuote(dir_.string()) + " --quiet --out " + shellQuote((dir_ / "out").string()));
         ASSERT_EQ(first.exitCode, 0) << first.err;
@@ -111,22 +113,22 @@ protected:
     }
 
     // `cgdem run --restart` from `bytes` written as bad.bin, into a fresh output folder.
-    static Outcome restartFrom(const std::string& name, const std::string& bytes, const std::string& extra = "") {
+    Outcome restartFrom(const std::string& name, const std::string& bytes, const std::string& extra = "") {
         const fs::path folder = dir_ / ("bad_" + name);
         fs::remove_all(folder);
         write(folder / "bad.bin", bytes);
         return runCgdem("run " + shellQuote(dir_.string()) + " --quiet --end 0.006 --out " + shellQuote((folder / "out").string()) +
                         " --restart " + shellQuote((folder / "bad.bin").string()) + " " + extra);
     }
-    static void expectRefusedAs(const std::string& name, const std::string& bytes, const std::vector<std::string>& pieces,
+    void expectRefusedAs(const std::string& name, const std::string& bytes, const std::vector<std::string>& pieces,
                                 const std::string& extra = "") {
         std::vector<std::string> expected = pieces;
         expected.insert(expected.begin(), "error: " + (dir_ / ("bad_" + name) / "bad.bin").string() + ": ");
         expectRefused(restartFrom(name, bytes, extra), expected, name);
     }
 
-    static inline fs::path dir_;
-    static inline std::string good_;
+    fs::path dir_;
+    std::string good_;
 };
 
 } // namespace
