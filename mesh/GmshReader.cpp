@@ -70,6 +70,7 @@ public:
         if (!(options_.size >= 0.0) || !std::isfinite(options_.size))
             fail(fmt::format("mesh size {} is not a non-negative length in metres", options_.size));
         std::error_code error;
+        if (std::filesystem::is_directory(file_, error)) fail("is a folder; expected a .msh or .geo mesh file");
         if (!std::filesystem::is_regular_file(file_, error)) fail("no such mesh file");
 
         if (extension == ".msh") {

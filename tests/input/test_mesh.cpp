@@ -205,9 +205,10 @@ std::vector<BadMesh> badMeshes() {
         {"disconnected_regions", twoRegions, {"the mesh has 2 disconnected regions", "element 9", "element 10"}},
         {"face_in_two_groups", replaced(replaced(t, "1 2 2 1 1 1 3 2", "1 2 2 3 1 1 3 2\n6 2 2 1 1 1 3 2"), "$Elements\n5\n", "$Elements\n6\n") ,
          {"is in two physical groups"}, kCase + "\n[boundary.group3]\ntype = \"wall\"\n"},
-        {"baffle_inside_volume", twoRegions.substr(0, twoRegions.find("$Elements")) +
+        // Two cells sharing a face whose outer faces carry no physical group.
+        {"open_two_cells", twoRegions.substr(0, twoRegions.find("$Elements")) +
                                     "$Elements\n3\n1 2 2 1 1 1 2 3\n2 4 2 2 1 1 2 3 4\n3 4 2 2 1 1 3 2 7\n$EndElements\n",
-         {"mesh.msh"}},
+         {"6 boundary face(s) belong to no physical surface group", "face of element 2 at"}},
     };
 }
 
@@ -271,5 +272,6 @@ TEST(BadMeshFile, MissingFileOrFolderNamedAsMesh) {
     expectRefused(runCgdem("check " + shellQuote(dir.string())), {(dir / "mesh.msh").string() + ": ", "no such mesh file"},
                   "missing mesh");
     fs::create_directories(dir / "mesh.msh");
-    expectRefused(runCgdem("check " + shellQuote(dir.string())), {(dir / "mesh.msh").string() + ": "}, "mesh is a folder");
+    expectRefused(runCgdem("check " + shellQuote(dir.string())), {(dir / "mesh.msh").string() + ": is a folder; expected a .msh or .geo mesh file"},
+                  "mesh is a folder");
 }
