@@ -106,13 +106,17 @@ TEST(CoupledHardCases, DefluidizedBedWithZeroInletVelocity) {
 // (e) fine powder: 60 µm FCC (1500 kg/m3) at l = 40 (2.4 mm parcels), gas step 10 ms. In the packed bed the
 // particle relaxation time tau_p = rho_p (1 − eps) / beta with the Ergun (1952) beta at eps = 0.4 is
 // about 1.3 ms, so dt_gas / tau_p ≈ 7.5: an explicit drag update would overshoot and oscillate; the implicit
-// parcel drag must keep the slip bounded. The inlet blows 5 cm/s, about 15 U_mf of this powder.
+// parcel drag must keep the slip bounded. The inlet blows 5 cm/s, about 30 U_mf of this powder (Wen & Yu 1966: U_mf ≈ 1.8 mm/s).
 // DISABLED: unstable as of this commit. Measured (cgdem run on this case, --set gas.dt=...):
 //   dt_gas 1e-2: 871 of 1000 parcels lost through walls, 124 exited, max parcel speed 10.6 m/s;
 //   dt_gas 1e-3: 900 lost, 100 exited, max gas velocity 1.9e30 m/s (finite, so not caught as non-finite);
 //   dt_gas 2e-4: no parcel lost, but max gas velocity 50 m/s at a 0.05 m/s inlet.
-// The blow-up grows in the gas with the dense-bed exchange coefficient (beta ~ 7e5 kg/m3 s), i.e. the
-// gas side of the drag coupling, not the parcel-side implicit update; not a small fix.
+//   (--end 0.1) dt_gas 1e-2 with the inlet at 0, or drag wen_yu / ergun, or momentum_model B: still 847-871 lost;
+//   the same parcels without gas (pure DEM, walls only): 0 lost. So the coupling makes it, not the inflow.
+// Unverified hypothesis: the implicit held force F_drag = K'(u - v^n) - a/(1 + a) F_other (ParcelDrag.hpp)
+// with a = K dt_gas / m >> 1 cancels a snapshot of the contact force and holds it over all DEM sub-steps
+// of the gas step, so a parcel in a collision at the gather keeps an almost equal, opposite push for 10 ms;
+// the fix (implicit drag per DEM sub-step) is not small.
 TEST(CoupledHardCases, DISABLED_FinePowderWithRelaxationTimeFarBelowTheGasStep) {
     const double rhoP = 1500.0, d0 = 60e-6, mu = 1.8e-5, rho = 1.2, eps = 0.4, dtGas = 1e-2;
     const double beta = 150.0 * (1 - eps) * (1 - eps) * mu / (eps * d0 * d0) + 1.75 * (1 - eps) * rho * 0.05 / d0;
