@@ -1,5 +1,7 @@
 #include "engine/coupling/CouplingSetup.hpp"
 
+#include <istream>
+#include <ostream>
 #include <stdexcept>
 
 #include "engine/dem/DemSetup.hpp"
@@ -42,6 +44,9 @@ CouplingSystem& couplingSystemOf(const CaseParams& params, graph::SimulationStat
     state.summaryCounts["coupling.clamped_cells_last_step"] = [&coupling] { return coupling.clampedCells(); };
     state.summaryCounts["coupling.spread_cells_last_step"] = [&coupling] { return coupling.spreadCells(); };
     state.summaryValues["coupling.min_voidage_unclamped"] = [&coupling] { return coupling.minVoidageSeen(); };
+    // After the DEM section (demSystemOf above registers it first), so a restart restores the parcels first.
+    state.checkpointSections.push_back({"coupling", [&coupling](std::ostream& out) { coupling.saveCheckpoint(out); },
+                                        [&coupling](std::istream& in) { coupling.loadCheckpoint(in); }});
     state.memory.push_back({"coupling", [&coupling] {
                                 const std::size_t cells = coupling.voidage().size(), parcels = coupling.dragForce().size();
                                 return cells * (3 * sizeof(double) + sizeof(Vec3)) + parcels * (3 * sizeof(Vec3) + 2 * sizeof(double));

@@ -7,6 +7,7 @@
 // so tests drive it without a task graph; the effects (Coupling*Effect.cpp) wire it to GasSolver and
 // DemSystem. All cell sums run serially in parcel order: results are bitwise independent of threads.
 #include <filesystem>
+#include <iosfwd>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -89,6 +90,11 @@ public:
     long long clampedCellsTotal() const { return clampedTotal_; }  // over the run
     long long spreadCells() const { return spreadCells_; }
     double minVoidageSeen() const { return minVoidageSeen_; }      // smallest ε before clamping, over the run
+
+    // The checkpoint section "coupling" (CouplingCheckpoint.cpp): every array and run counter above, so a
+    // restored system is the one the uninterrupted run holds (output fields and summary figures included).
+    void saveCheckpoint(std::ostream& out) const;
+    void loadCheckpoint(std::istream& in);
 
     // K_i of one parcel (before the implicit factor) at voidage eps and slip |u − v| [kg/s].
     double parcelCoefficientAt(double eps, double slip, double primaryDiameter, double scaleFactor, double hd = 1.0) const;

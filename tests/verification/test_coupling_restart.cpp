@@ -1,0 +1,148 @@
+// Reproducibility of a coupled CFD-CGDEM run (DESIGN.md "Checkpoints", STYLE: results must not depend
+// on the thread count). A small bubbling bed (1500 parcels of 3 mm in 5 x 5 x 20 cells of 10 mm, air at
+// 1.6 m/s) exercises every piece of state the coupling carries from one gas step to the next: the
+// voidage of the two previous steps (d(eps)/dt of the gas continuity equation), the exchange coefficient
+// and explicit source the gas step reads from the previous coupling step, and the held fluid force the
+// DEM sub-steps add.
+//   Restart: 2N gas steps in one process ≡ N steps, checkpoint, restart in a new state, N more steps:
+//   the snapshots (parcel position and velocity, gas velocity, pressure, voidage, exchange coefficient,
+//   all binary float64, so a byte comparison is a bitwise one) and the final checkpoints (which also hold
+//   the face fluxes and every time level) are byte for byte the same.
+//   Threads: 1 and 2 threads, and two cold starts, give byte-identical snapshots and checkpoints.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+
+#include "io/CaseRun.hpp"
+#include "io/Config.hpp"
+#include "io/SummaryJson.hpp"
+
+using namespace cgdem;
+namespace fs = std::filesystem;
+
+namespace {
+
+const fs::path kTmp = fs::path(CGDEM_TEST_TMP);
+constexpr double kGasDt = 5e-4;   // [s]
+constexpr long kHalfSteps = 100;   // N
+constexpr double kEnd = 2 * kHalfSteps * kGasDt;
+
+std::string slurp(const fs::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+// Parcels poured into the lower 40 mm (35 % solids) while air enters at the bottom: the drag, the voidage
+// and its rate of change are far from zero and change every step, the parcels collide, and the raised
+// min_voidage makes the clamp (and the coupling's run counters of it) act in the packed cells.
+fs::path writeCase(const fs::path& folder) {
+    fs::create_directories(folder);
+    std::ofstream(folder / "case.toml")
+        << "[mesh]\nfile = \"" << CGDEM_SOURCE_DIR << "/cases/demo/demo.geo\"\nsize = 0.01\nelements = \"hex\"\n\n"
+        << "[boundary.inlet]\ntype = \"velocity_inlet\"\nnormal_velocity = 1.6\n\n"
+        << "[boundary.outlet]\ntype = \"pressure_outlet\"\n\n[boundary.walls]\ntype = \"wall\"\n\n"
+        << "[particles]\ndensity = 2500\ndiameter = 0.003\ncount = 1500\ncount_of = \"parcels\"\n"
+        << "fill = \"box [0.002,0.002,0.002] [0.048,0.048,0.04]\"\nyoungs_modulus = 1e7\nrestitution = 0.9\n"
+        << "friction = 0.3\n\n"
+        << "[gas]\ndensity = 1.2\nviscosity = 1.8e-5\ndt = " << kGasDt << "\n\n"
+        << "[coupling]\ndrag = \"gidaspow\"\nmin_voidage = 0.5\n\n"
+        << "[time]\nend = " << kEnd << "\n\n"
+        << "[output]\nvtk_interval = " << kHalfSteps * kGasDt / 2 << "\ncheckpoint_interval = " << kHalfSteps * kGasDt << "\n";
+    return folder;
+}
+
+io::RunResult run(const fs::path& folder, const fs::path& out, double end, int threads, const fs::path& restart = {}) {
+    fs::remove_all(out);   // never on a restart: the restart continues the folder of its first half
+    io::RunOptions options;
+    options.quiet = true;
+    options.threads = threads;
+    options.outDir = out;
+    options.endTime = end;
+    options.restartFrom = restart;
+    return io::runCase(io::loadConfig(folder), options);
+}
+
+io::RunResult restart(const fs::path& folder, const fs::path& out, double end, const fs::path& checkpoint) {
+    io::RunOptions options;
+    options.quiet = true;
+    options.threads = 2;
+    options.outDir = out;
+    options.endTime = end;
+    options.restartFrom = checkpoint;
+    return io::runCase(io::loadConfig(folder), options);
+}
+
+// Every file of the run's results that must be the same bit for bit.
+void expectSameResults(const fs::path& a, const fs::path& b, const fs::path& checkpointA, const fs::path& checkpointB,
+                       const std::vector<std::string>& snapshots) {
+    for (const std::string& file : snapshots) {
+        const std::string left = slurp(a / file);
+        ASSERT_FALSE(left.empty()) << a / file << " missing";
+        EXPECT_TRUE(left == slurp(b / file)) << file << " differs between " << a << " and " << b;
+    }
+    EXPECT_TRUE(slurp(checkpointA) == slurp(checkpointB)) << "the final checkpoints differ: " << checkpointA << ", " << checkpointB;
+    const auto sa = io::SummaryJson::read(a / "summary.json"), sb = io::SummaryJson::read(b / "summary.json");
+    for (const char* key : {"conservation", "health", "parcels", "coupling", "bed", "statistics"})
+        EXPECT_EQ(sa.document().at(key), sb.document().at(key)) << key;
+}
+
+} // namespace
+
+TEST(CouplingRestart, ContinuesBitwiseIdentically) {
+    const fs::path folder = writeCase(kTmp / "restart");
+    const fs::path whole = folder / "whole", split = folder / "split";
+    const io::RunResult a = run(folder, whole, kEnd, 2);
+    ASSERT_EQ(a.steps, 2 * kHalfSteps);
+    const io::RunResult first = run(folder, split, 0.5 * kEnd, 2);
+    ASSERT_EQ(first.steps, kHalfSteps);
+    ASSERT_FALSE(first.lastCheckpoint.empty());
+
+    // A restart that steps nothing reports the checkpointed run's figures: the coupling's run counters
+    // (smallest unclamped voidage, clamped and spread cells) come from the checkpoint, not from zero.
+    const fs::path noop = folder / "noop";
+    fs::remove_all(noop);
+    fs::copy(split, noop, fs::copy_options::recursive);
+    const io::RunResult idle = restart(folder, noop, 0.5 * kEnd, first.lastCheckpoint);
+    EXPECT_EQ(idle.restartStep, kHalfSteps);
+    const auto sHalf = io::SummaryJson::read(noop / "summary.json");
+    EXPECT_EQ(sHalf.at("dem.steps_in_process").get<double>(), 0.0);
+    ASSERT_GT(sHalf.at("coupling.spread_cells_last_step").get<long>(), 0);
+    ASSERT_LT(sHalf.at("coupling.min_voidage_unclamped").get<double>(), 1.0);
+    const auto sFirst = io::SummaryJson::read(split / "summary.json");
+    for (const char* key : {"coupling", "health", "conservation", "bed", "statistics"})
+        EXPECT_EQ(sHalf.document().at(key), sFirst.document().at(key)) << key << " after a restart that stepped nothing";
+
+    const io::RunResult second = restart(folder, split, kEnd, first.lastCheckpoint);
+    // The restart happened: the second process started at step N and computed only the DEM sub-steps of
+    // the last N gas steps.
+    EXPECT_EQ(second.restartStep, kHalfSteps);
+    EXPECT_EQ(second.steps, 2 * kHalfSteps);
+    const auto sWhole = io::SummaryJson::read(whole / "summary.json"), sSplit = io::SummaryJson::read(split / "summary.json");
+    EXPECT_EQ(sSplit.at("restart.from_step").get<long>(), kHalfSteps);
+    const double subSteps = sWhole.at("time.steps_dem").get<double>();
+    ASSERT_GE(subSteps, 2.0 * 2 * kHalfSteps);
+    EXPECT_EQ(sWhole.at("dem.steps_in_process").get<double>(), subSteps);
+    EXPECT_EQ(sSplit.at("dem.steps_in_process").get<double>(), 0.5 * subSteps);
+
+    // The bed moved after the checkpoint (the comparison is not of a frozen state) ...
+    EXPECT_FALSE(slurp(whole / "parcels_000002.vtp") == slurp(whole / "parcels_000004.vtp"));
+    EXPECT_FALSE(slurp(whole / "gas_000002.vtu") == slurp(whole / "gas_000004.vtu"));
+    // ... and every snapshot after the restart is the uninterrupted run's, bit for bit.
+    expectSameResults(whole, split, a.lastCheckpoint, second.lastCheckpoint,
+                      {"parcels_000003.vtp", "parcels_000004.vtp", "gas_000003.vtu", "gas_000004.vtu", "case.pvd"});
+}
+
+TEST(CouplingRestart, ThreadCountAndColdStartsGiveIdenticalResults) {
+    const fs::path folder = writeCase(kTmp / "threads");
+    const double end = 0.5 * kEnd;
+    const io::RunResult one = run(folder, folder / "threads1", end, 1);
+    const io::RunResult two = run(folder, folder / "threads2", end, 2);
+    const io::RunResult again = run(folder, folder / "threads2_again", end, 2);
+    ASSERT_EQ(one.steps, kHalfSteps);
+    const std::vector<std::string> snapshots = {"parcels_000001.vtp", "parcels_000002.vtp", "gas_000001.vtu", "gas_000002.vtu"};
+    expectSameResults(folder / "threads1", folder / "threads2", one.lastCheckpoint, two.lastCheckpoint, snapshots);
+    expectSameResults(folder / "threads2", folder / "threads2_again", two.lastCheckpoint, again.lastCheckpoint, snapshots);
+}
