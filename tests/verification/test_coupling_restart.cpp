@@ -10,7 +10,10 @@
 //   the face fluxes and every time level) are byte for byte the same.
 //   Threads: 1 and 2 threads, and two cold starts, give byte-identical snapshots and checkpoints.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 
+#include <array>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -85,8 +88,24 @@ void expectSameResults(const fs::path& a, const fs::path& b, const fs::path& che
     }
     EXPECT_TRUE(slurp(checkpointA) == slurp(checkpointB)) << "the final checkpoints differ: " << checkpointA << ", " << checkpointB;
     const auto sa = io::SummaryJson::read(a / "summary.json"), sb = io::SummaryJson::read(b / "summary.json");
-    for (const char* key : {"conservation", "health", "parcels", "coupling", "bed", "statistics"})
-        EXPECT_EQ(sa.document().at(key), sb.document().at(key)) << key;
+    for (const char* key : {"conservation", "health", "parcels", "coupling", "bed", "statistics"}) {
+        // "statistics" exists only once a run passed output.statistics_from.
+        ASSERT_EQ(sa.document().contains(key), sb.document().contains(key)) << key;
+        if (sa.document().contains(key)) {
+            EXPECT_EQ(sa.document().at(key), sb.document().at(key)) << key;
+        }
+    }
+}
+
+// The real command line, as a user runs it.
+int runCgdem(const std::string& arguments, std::string& output) {
+    const std::string command = "timeout 120 " + std::string(CGDEM_BINARY) + " " + arguments + " 2>&1";
+    FILE* pipe = popen(command.c_str(), "r");
+    if (!pipe) return -1;
+    std::array<char, 4096> buffer{};
+    while (std::fgets(buffer.data(), buffer.size(), pipe)) output += buffer.data();
+    const int status = pclose(pipe);
+    return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
 
 } // namespace
@@ -145,4 +164,22 @@ TEST(CouplingRestart, ThreadCountAndColdStartsGiveIdenticalResults) {
     const std::vector<std::string> snapshots = {"parcels_000001.vtp", "parcels_000002.vtp", "gas_000001.vtu", "gas_000002.vtu"};
     expectSameResults(folder / "threads1", folder / "threads2", one.lastCheckpoint, two.lastCheckpoint, snapshots);
     expectSameResults(folder / "threads2", folder / "threads2_again", two.lastCheckpoint, again.lastCheckpoint, snapshots);
+}
+
+TEST(CouplingRestart, DemoBedGivesIdenticalResultsOnOneAndTwoThreads) {
+    // The demo bubbling bed (3000 parcels, 4000 cells: several blocks of every parallel loop and
+    // deterministic sum) through `cgdem run --threads`, 30 gas steps of the pour.
+    fs::create_directories(kTmp);
+    const std::string demo = std::string(CGDEM_SOURCE_DIR) + "/cases/demo --quiet --end 0.015 --set output.vtk_interval=0.0075";
+    std::vector<fs::path> outs;
+    for (const int threads : {1, 2}) {
+        const fs::path out = kTmp / ("demo_threads" + std::to_string(threads));
+        fs::remove_all(out);
+        std::string log;
+        ASSERT_EQ(runCgdem("run " + demo + " --threads " + std::to_string(threads) + " --out " + out.string(), log), 0) << log;
+        outs.push_back(out);
+    }
+    EXPECT_FALSE(slurp(outs[0] / "parcels_000000.vtp") == slurp(outs[0] / "parcels_000002.vtp")) << "the parcels did not move";
+    expectSameResults(outs[0], outs[1], outs[0] / "checkpoint_a.bin", outs[1] / "checkpoint_a.bin",
+                      {"parcels_000001.vtp", "parcels_000002.vtp", "gas_000001.vtu", "gas_000002.vtu", "probes.csv"});
 }
