@@ -12,13 +12,19 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <sstream>
+#include <stdexcept>
 #include <string>
 
+#include "engine/coupling/CouplingSystem.hpp"
+#include "engine/graph/Simulation.hpp"
+#include "io/CaseMesh.hpp"
 #include "io/CaseRun.hpp"
 #include "io/Config.hpp"
 #include "io/SummaryJson.hpp"
@@ -182,4 +188,30 @@ TEST(CouplingRestart, DemoBedGivesIdenticalResultsOnOneAndTwoThreads) {
     EXPECT_FALSE(slurp(outs[0] / "parcels_000000.vtp") == slurp(outs[0] / "parcels_000002.vtp")) << "the parcels did not move";
     expectSameResults(outs[0], outs[1], outs[0] / "checkpoint_a.bin", outs[1] / "checkpoint_a.bin",
                       {"parcels_000001.vtp", "parcels_000002.vtp", "gas_000001.vtu", "gas_000002.vtu", "probes.csv"});
+}
+
+TEST(CouplingRestart, TruncatedOrForeignCouplingSectionIsRefused) {
+    const fs::path folder = writeCase(kTmp / "refuse");
+    const CaseParams params = io::loadConfig(folder);
+    graph::Simulation simulation(params, io::loadCaseMesh(params));
+    coupling::CouplingSystem* system = simulation.state().find<coupling::CouplingSystem>();
+    ASSERT_NE(system, nullptr);
+    const auto& sections = simulation.state().checkpointSections;
+    EXPECT_EQ(std::count_if(sections.begin(), sections.end(), [](const auto& s) { return s.name == "coupling"; }), 1);
+    std::ostringstream out(std::ios::binary);
+    system->saveCheckpoint(out);
+    const std::string bytes = out.str();
+    {   // a round trip reads exactly what was written
+        std::istringstream in(bytes, std::ios::binary);
+        EXPECT_NO_THROW(system->loadCheckpoint(in));
+        EXPECT_EQ(in.peek(), std::char_traits<char>::eof());
+    }
+    for (const std::size_t keep : {std::size_t(2), bytes.size() / 2, bytes.size() - 1}) {
+        std::istringstream in(bytes.substr(0, keep), std::ios::binary);
+        EXPECT_THROW(system->loadCheckpoint(in), std::runtime_error) << "accepted " << keep << " of " << bytes.size() << " bytes";
+    }
+    std::string otherLayout = bytes;
+    otherLayout[0] = static_cast<char>(otherLayout[0] + 1);   // the u32 layout number comes first
+    std::istringstream in(otherLayout, std::ios::binary);
+    EXPECT_THROW(system->loadCheckpoint(in), std::runtime_error);
 }
