@@ -63,17 +63,18 @@ fs::path writeCase(const fs::path& folder) {
     return folder;
 }
 
-io::RunResult run(const fs::path& folder, const fs::path& out, double end, int threads, const fs::path& restart = {}) {
-    fs::remove_all(out);   // never on a restart: the restart continues the folder of its first half
+// A cold start into a fresh output folder.
+io::RunResult run(const fs::path& folder, const fs::path& out, double end, int threads) {
+    fs::remove_all(out);
     io::RunOptions options;
     options.quiet = true;
     options.threads = threads;
     options.outDir = out;
     options.endTime = end;
-    options.restartFrom = restart;
     return io::runCase(io::loadConfig(folder), options);
 }
 
+// A restart continues the output folder of the run that wrote the checkpoint.
 io::RunResult restart(const fs::path& folder, const fs::path& out, double end, const fs::path& checkpoint) {
     io::RunOptions options;
     options.quiet = true;
