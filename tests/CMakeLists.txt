@@ -7,6 +7,7 @@ foreach(family unit verification stability input)
     get_filename_component(name ${src} NAME_WE)
     set(target ${family}_${name})
     add_executable(${target} ${src})
+    target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
     target_link_libraries(${target} PRIVATE cgdem_all GTest::gtest_main GTest::gmock
       ${VTK_LIBRARIES} cgdem_warnings)
     target_compile_definitions(${target} PRIVATE

@@ -19,6 +19,8 @@
 #include <string>
 #include <vector>
 
+#include "CgdemProcess.hpp"
+
 namespace cgdem::inputtest {
 
 namespace fs = std::filesystem;
@@ -37,10 +39,7 @@ struct Outcome {
     std::string out, err;
 };
 
-inline std::string slurp(const fs::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
+using cgdem::test::readWholeFile;
 
 inline void write(const fs::path& path, const std::string& text) {
     fs::create_directories(path.parent_path());
@@ -80,7 +79,7 @@ inline Outcome runCgdem(const std::string& arguments, const Limits& limits = {})
         outcome.exitCode = 128 + WTERMSIG(status);
         outcome.signalled = true;
     }
-    outcome.err = slurp(errFile);
+    outcome.err = readWholeFile(errFile);
     fs::remove(errFile);
     return outcome;
 }

@@ -108,7 +108,7 @@ protected:
         write(dir_ / "tall.msh", kTallTet);
         const Outcome first = runCgdem("run " + shellQuote(dir_.string()) + " --quiet --out " + shellQuote((dir_ / "out").string()));
         ASSERT_EQ(first.exitCode, 0) << first.err;
-        good_ = slurp(dir_ / "out" / "checkpoint_b.bin");   // the end of the run (2 ms: a, 4 ms: b)
+        good_ = readWholeFile(dir_ / "out" / "checkpoint_b.bin");   // the end of the run (2 ms: a, 4 ms: b)
         ASSERT_GT(good_.size(), 100u);
     }
 

@@ -61,7 +61,7 @@ TEST(OutputFolder, IsARegularFile) {
     const fs::path dir = caseWithFile("is_file");
     const fs::path out = dir / "somefile";
     expectRefused(runCgdem("run " + quoted(dir) + " --quiet --out " + quoted(out)), {"error: " + out.string() + ": "}, "run");
-    EXPECT_EQ(slurp(out), "a regular file, not a folder\n");
+    EXPECT_EQ(readWholeFile(out), "a regular file, not a folder\n");
 }
 
 TEST(OutputFolder, InsideProc) {
@@ -94,15 +94,15 @@ TEST(DiskFull, FileSizeLimitStopsTheRunAndKeepsTheLastGoodCheckpoint) {
     const fs::path out = dir / "out";
     const Outcome first = runCgdem("run " + quoted(dir) + " --quiet --out " + quoted(out));
     ASSERT_EQ(first.exitCode, 0) << first.err;
-    const std::string a = slurp(out / "checkpoint_a.bin"), b = slurp(out / "checkpoint_b.bin");
+    const std::string a = readWholeFile(out / "checkpoint_a.bin"), b = readWholeFile(out / "checkpoint_b.bin");
     ASSERT_GT(a.size(), 8u * 1024u) << "the limit below must be smaller than a checkpoint";
     // The restart from b writes its first checkpoint into a: that write must fail and leave a as it was.
     const Outcome full = runCgdem("run " + quoted(dir) + " --quiet --end 0.008 --out " + quoted(out) + " --restart " +
                                       quoted(out / "checkpoint_b.bin"),
                                   {.fileSizeKiB = 8});
     expectRefused(full, {"error: " + out.string() + "/", std::strerror(EFBIG)}, "file-size limit");
-    EXPECT_EQ(slurp(out / "checkpoint_a.bin"), a);
-    EXPECT_EQ(slurp(out / "checkpoint_b.bin"), b);
+    EXPECT_EQ(readWholeFile(out / "checkpoint_a.bin"), a);
+    EXPECT_EQ(readWholeFile(out / "checkpoint_b.bin"), b);
     for (const auto& entry : fs::directory_iterator(out))
         EXPECT_EQ(entry.path().filename().string().find(".tmp"), std::string::npos) << "left behind: " << entry.path();
     // Both still restart.
@@ -136,7 +136,7 @@ TEST(DiskFull, FullFileSystemStopsTheRunNamingTheFile) {
     Outcome outcome;
     outcome.exitCode = WEXITSTATUS(status);
     outcome.signalled = outcome.exitCode > 128;
-    outcome.err = slurp(dir / "stderr.txt");
+    outcome.err = readWholeFile(dir / "stderr.txt");
     expectRefused(outcome, {"error: " + (mountPoint / "out").string() + "/", std::strerror(ENOSPC)}, "full tmpfs");
     // Whatever checkpoint the run wrote before the disk filled up is complete: it restarts.
     int restarted = 0;

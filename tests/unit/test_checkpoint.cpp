@@ -27,6 +27,7 @@
 #include "mesh/InputError.hpp"
 
 #include <fmt/format.h>
+#include "CgdemProcess.hpp"
 
 extern char** environ;
 
@@ -35,17 +36,13 @@ namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
 namespace {
+using cgdem::test::readWholeFile;
 
 const fs::path kTmp = fs::path(CGDEM_TEST_TMP);
 const char* kOutput = "[output]\nvtk_interval = 0.005\ncheckpoint_interval = 0.004\nstatistics_from = 0.002\n\n"
                       "[[output.probe]]\nname = \"low\"\npoint = [0.01, 0.04, 0.03]\n\n"
                       "[[output.probe]]\nname = \"high\"\npoint = [0.03, 0.01, 0.17]\n\n"
                       "[[output.pressure_drop]]\nname = \"bed\"\nfrom = \"low\"\nto = \"high\"\n";
-
-std::string slurp(const fs::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
 
 io::RunResult run(const fs::path& caseFolder, const fs::path& out, double end, const fs::path& restart = {}) {
     static const auto registry = runtest::testRegistry();
@@ -99,12 +96,12 @@ TEST(Checkpoint, RestartContinuesBitwiseIdentically) {
 
     // Every output byte for byte: snapshots, series, probes; statistics bit for bit.
     for (const char* file : {"case.pvd", "probes.csv", "gas_000004.vtu", "parcels_000004.vtp", "gas_000002.vtu"})
-        EXPECT_EQ(slurp(whole / file), slurp(split / file)) << file;
-    EXPECT_FALSE(slurp(whole / "gas_000004.vtu").empty());
+        EXPECT_EQ(readWholeFile(whole / file), readWholeFile(split / file)) << file;
+    EXPECT_FALSE(readWholeFile(whole / "gas_000004.vtu").empty());
     for (const char* key : {"bed", "pressure", "voidage_profile", "health", "statistics"})
         EXPECT_EQ(sWhole.document().at(key), sSplit.document().at(key)) << key;
     // And the state itself: the final checkpoints hold the same sections (the time-loop step included).
-    EXPECT_EQ(slurp(a.lastCheckpoint), slurp(second.lastCheckpoint));
+    EXPECT_EQ(readWholeFile(a.lastCheckpoint), readWholeFile(second.lastCheckpoint));
 }
 
 TEST(Checkpoint, AlternatesBetweenTwoFiles) {
@@ -122,7 +119,7 @@ TEST(Checkpoint, TruncatedCorruptedAndForeignFilesAreRefused) {
     const fs::path folder = runtest::writeTestCase(kTmp / "refuse", kOutput);
     fs::remove_all(folder / "out");
     const io::RunResult result = run(folder, folder / "out", 0.005);
-    const std::string good = slurp(result.lastCheckpoint);
+    const std::string good = readWholeFile(result.lastCheckpoint);
     ASSERT_GT(good.size(), 100u);
     EXPECT_EQ(load(folder, result.lastCheckpoint).step, 5);
     auto refused = [&](const std::string& bytes, const std::string& expected, const std::vector<std::string>& overrides = {}) {

@@ -12,27 +12,15 @@
 #include <string>
 
 #include <nlohmann/json.hpp>
+#include "CgdemProcess.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
+using cgdem::test::runCgdem;
+using cgdem::test::readWholeFile;
 
 const fs::path kTmp = fs::path(CGDEM_TEST_TMP);
-
-int runCgdem(const std::string& arguments, std::string& output) {
-    const std::string command = "timeout 120 " + std::string(CGDEM_BINARY) + " " + arguments + " 2>&1";
-    FILE* pipe = popen(command.c_str(), "r");
-    if (!pipe) return -1;
-    std::array<char, 4096> buffer{};
-    while (std::fgets(buffer.data(), buffer.size(), pipe)) output += buffer.data();
-    const int status = pclose(pipe);
-    return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-}
-
-std::string slurp(const fs::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
 
 } // namespace
 
@@ -53,12 +41,12 @@ TEST(GasRestart, DuctContinuesBitwiseIdentically) {
     ASSERT_EQ(runCgdem("run " + common + " --end 0.04 --out " + split.string() + " --restart " + checkpoint.string(), log), 0)
         << log;
 
-    const std::string last = slurp(whole / "gas_000004.vtu");
+    const std::string last = readWholeFile(whole / "gas_000004.vtu");
     ASSERT_FALSE(last.empty()) << "no final snapshot; log:\n" << log;
-    EXPECT_EQ(last, slurp(split / "gas_000004.vtu"));
-    EXPECT_EQ(slurp(whole / "gas_000003.vtu"), slurp(split / "gas_000003.vtu"));
-    EXPECT_EQ(slurp(whole / "case.pvd"), slurp(split / "case.pvd"));
-    const auto summary = [](const fs::path& path) { return nlohmann::json::parse(slurp(path)); };
+    EXPECT_EQ(last, readWholeFile(split / "gas_000004.vtu"));
+    EXPECT_EQ(readWholeFile(whole / "gas_000003.vtu"), readWholeFile(split / "gas_000003.vtu"));
+    EXPECT_EQ(readWholeFile(whole / "case.pvd"), readWholeFile(split / "case.pvd"));
+    const auto summary = [](const fs::path& path) { return nlohmann::json::parse(readWholeFile(path)); };
     const auto a = summary(whole / "summary.json"), b = summary(split / "summary.json");
     EXPECT_EQ(a.at("conservation"), b.at("conservation"));
     EXPECT_EQ(a.at("time").at("steps_gas"), b.at("time").at("steps_gas"));

@@ -17,19 +17,16 @@
 #include "io/Study.hpp"
 #include "io/SummaryJson.hpp"
 #include "mesh/InputError.hpp"
+#include "CgdemProcess.hpp"
 
 using namespace cgdem;
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
 namespace {
+using cgdem::test::readWholeFile;
 
 const fs::path kTmp = fs::path(CGDEM_TEST_TMP);
-
-std::string slurp(const fs::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
 
 // study.csv rows as maps column -> text (no quoted commas in these tests except the status column).
 std::vector<std::map<std::string, std::string>> readStudy(const fs::path& path) {
@@ -59,7 +56,7 @@ std::vector<std::map<std::string, std::string>> readStudy(const fs::path& path) 
     return rows;
 }
 
-bool isPng(const fs::path& path) { return slurp(path).rfind("\x89PNG\r\n\x1a\n", 0) == 0; }
+bool isPng(const fs::path& path) { return readWholeFile(path).rfind("\x89PNG\r\n\x1a\n", 0) == 0; }
 
 } // namespace
 
@@ -129,7 +126,7 @@ TEST(Study, TableErrorsAndPlotFromTheVariantsSummaries) {
         else EXPECT_GT(h + hr + l2, 0.0);   // different step counts give different statistics
         EXPECT_TRUE(row.count("low_mean_rel") && row.count("high_std_rel"));
     }
-    const std::string md = slurp(options.outDir / "study.md");
+    const std::string md = readWholeFile(options.outDir / "study.md");
     EXPECT_THAT(md, HasSubstr("| dt=0.001 (reference) | ok |"));
     EXPECT_THAT(md, HasSubstr("| dt=0.0005 | ok |"));
     EXPECT_TRUE(result.plotWritten) << result.plotMessage;
@@ -184,6 +181,6 @@ printf '{"wall_time_s": 2.0, "parcels": 12, "time": {"dt_dem_s": 1e-5}, "bed": {
     EXPECT_EQ(rows.at(0).count("voidage_l2"), 0u);   // the reference has no profile
     EXPECT_THAT(rows[2].at("status"), HasSubstr("failed (exit 1): error: case.toml:12: particles.restitution = 1.5"));
     EXPECT_EQ(rows[2].at("h_mean_rel"), "");
-    EXPECT_THAT(slurp(options.outDir / "study.md"), HasSubstr("1 of 3 variants failed"));
+    EXPECT_THAT(readWholeFile(options.outDir / "study.md"), HasSubstr("1 of 3 variants failed"));
     EXPECT_TRUE(isPng(options.outDir / "study.png")) << result.plotMessage;
 }

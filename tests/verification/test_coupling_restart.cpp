@@ -28,21 +28,19 @@
 #include "io/CaseRun.hpp"
 #include "io/Config.hpp"
 #include "io/SummaryJson.hpp"
+#include "CgdemProcess.hpp"
 
 using namespace cgdem;
 namespace fs = std::filesystem;
 
 namespace {
+using cgdem::test::runCgdem;
+using cgdem::test::readWholeFile;
 
 const fs::path kTmp = fs::path(CGDEM_TEST_TMP);
 constexpr double kGasDt = 5e-4;   // [s]
 constexpr long kHalfSteps = 100;   // N
 constexpr double kEnd = 2 * kHalfSteps * kGasDt;
-
-std::string slurp(const fs::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
 
 // Parcels poured into the lower 40 mm (35 % solids) while air enters at the bottom: the drag, the voidage
 // and its rate of change are far from zero and change every step, the parcels collide, and the raised
@@ -89,11 +87,11 @@ io::RunResult restart(const fs::path& folder, const fs::path& out, double end, c
 void expectSameResults(const fs::path& a, const fs::path& b, const fs::path& checkpointA, const fs::path& checkpointB,
                        const std::vector<std::string>& snapshots) {
     for (const std::string& file : snapshots) {
-        const std::string left = slurp(a / file);
+        const std::string left = readWholeFile(a / file);
         ASSERT_FALSE(left.empty()) << a / file << " missing";
-        EXPECT_TRUE(left == slurp(b / file)) << file << " differs between " << a << " and " << b;
+        EXPECT_TRUE(left == readWholeFile(b / file)) << file << " differs between " << a << " and " << b;
     }
-    EXPECT_TRUE(slurp(checkpointA) == slurp(checkpointB)) << "the final checkpoints differ: " << checkpointA << ", " << checkpointB;
+    EXPECT_TRUE(readWholeFile(checkpointA) == readWholeFile(checkpointB)) << "the final checkpoints differ: " << checkpointA << ", " << checkpointB;
     const auto sa = io::SummaryJson::read(a / "summary.json"), sb = io::SummaryJson::read(b / "summary.json");
     for (const char* key : {"conservation", "health", "parcels", "coupling", "bed", "statistics"}) {
         // "statistics" exists only once a run passed output.statistics_from.
@@ -102,17 +100,6 @@ void expectSameResults(const fs::path& a, const fs::path& b, const fs::path& che
             EXPECT_EQ(sa.document().at(key), sb.document().at(key)) << key;
         }
     }
-}
-
-// The real command line, as a user runs it.
-int runCgdem(const std::string& arguments, std::string& output) {
-    const std::string command = "timeout 120 " + std::string(CGDEM_BINARY) + " " + arguments + " 2>&1";
-    FILE* pipe = popen(command.c_str(), "r");
-    if (!pipe) return -1;
-    std::array<char, 4096> buffer{};
-    while (std::fgets(buffer.data(), buffer.size(), pipe)) output += buffer.data();
-    const int status = pclose(pipe);
-    return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
 
 } // namespace
@@ -154,8 +141,8 @@ TEST(CouplingRestart, ContinuesBitwiseIdentically) {
     EXPECT_EQ(sSplit.at("dem.steps_in_process").get<double>(), 0.5 * subSteps);
 
     // The bed moved after the checkpoint (the comparison is not of a frozen state) ...
-    EXPECT_FALSE(slurp(whole / "parcels_000002.vtp") == slurp(whole / "parcels_000004.vtp"));
-    EXPECT_FALSE(slurp(whole / "gas_000002.vtu") == slurp(whole / "gas_000004.vtu"));
+    EXPECT_FALSE(readWholeFile(whole / "parcels_000002.vtp") == readWholeFile(whole / "parcels_000004.vtp"));
+    EXPECT_FALSE(readWholeFile(whole / "gas_000002.vtu") == readWholeFile(whole / "gas_000004.vtu"));
     // ... and every snapshot after the restart is the uninterrupted run's, bit for bit.
     expectSameResults(whole, split, a.lastCheckpoint, second.lastCheckpoint,
                       {"parcels_000003.vtp", "parcels_000004.vtp", "gas_000003.vtu", "gas_000004.vtu", "case.pvd"});
@@ -186,7 +173,7 @@ TEST(CouplingRestart, DemoBedGivesIdenticalResultsOnOneAndTwoThreads) {
         ASSERT_EQ(runCgdem("run " + demo + " --threads " + std::to_string(threads) + " --out " + out.string(), log), 0) << log;
         outs.push_back(out);
     }
-    EXPECT_FALSE(slurp(outs[0] / "parcels_000000.vtp") == slurp(outs[0] / "parcels_000002.vtp")) << "the parcels did not move";
+    EXPECT_FALSE(readWholeFile(outs[0] / "parcels_000000.vtp") == readWholeFile(outs[0] / "parcels_000002.vtp")) << "the parcels did not move";
     expectSameResults(outs[0], outs[1], outs[0] / "checkpoint_a.bin", outs[1] / "checkpoint_a.bin",
                       {"parcels_000001.vtp", "parcels_000002.vtp", "gas_000001.vtu", "gas_000002.vtu", "probes.csv"});
 }

@@ -23,19 +23,16 @@
 #include "io/Config.hpp"
 #include "io/SummaryJson.hpp"
 #include "mesh/InputError.hpp"
+#include "CgdemProcess.hpp"
 
 using namespace cgdem;
 namespace fs = std::filesystem;
 
 namespace {
+using cgdem::test::readWholeFile;
 
 const fs::path kTmp = fs::path(CGDEM_TEST_TMP);
 constexpr double kEnd = 0.2;   // 200 coupling steps of 1 ms (pure DEM pacing step): the pour has landed at the half
-
-std::string slurp(const fs::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
 
 // 600 parcels of 4 mm poured into the demo box (50 x 50 x 200 mm, 25 mm hexahedra), all boundaries solid.
 fs::path writeCase(const fs::path& folder) {
@@ -85,17 +82,17 @@ TEST(DemRestart, ContinuesBitwiseIdentically) {
     EXPECT_EQ(sSplit.at("restart.from_step").get<long>(), 100);
 
     // The parcels moved after the checkpoint (the comparison is not of a frozen state) ...
-    const std::string atCheckpoint = slurp(whole / "parcels_000002.vtp"), final = slurp(whole / "parcels_000004.vtp");
+    const std::string atCheckpoint = readWholeFile(whole / "parcels_000002.vtp"), final = readWholeFile(whole / "parcels_000004.vtp");
     ASSERT_GT(final.size(), 10000u);
     EXPECT_FALSE(atCheckpoint == final);
     // ... and every snapshot after the restart is byte for byte the uninterrupted run's.
     for (const char* file : {"parcels_000003.vtp", "parcels_000004.vtp", "case.pvd"})
-        EXPECT_TRUE(slurp(whole / file) == slurp(split / file)) << file << " differs after the restart";
+        EXPECT_TRUE(readWholeFile(whole / file) == readWholeFile(split / file)) << file << " differs after the restart";
     for (const char* key : {"conservation", "health", "parcels"})
         EXPECT_EQ(sWhole.document().at(key), sSplit.document().at(key)) << key;
     EXPECT_EQ(sSplit.at("conservation.parcels_lost").get<long>(), 0);
     // The final checkpoints hold the same state, bit for bit.
-    EXPECT_TRUE(slurp(a.lastCheckpoint) == slurp(second.lastCheckpoint)) << "the final checkpoints differ";
+    EXPECT_TRUE(readWholeFile(a.lastCheckpoint) == readWholeFile(second.lastCheckpoint)) << "the final checkpoints differ";
 }
 
 TEST(DemRestart, CheckpointCarriesContactHistory) {
@@ -129,7 +126,7 @@ TEST(DemRestart, CheckpointCarriesContactHistory) {
                                       [](const auto& s) { return s.name == "dem"; });
     ASSERT_NE(section, state.checkpointSections.end());
     section->save(again);
-    const std::string image = slurp(result.lastCheckpoint);
+    const std::string image = readWholeFile(result.lastCheckpoint);
     EXPECT_NE(image.find(again.str()), std::string::npos) << "the reloaded DEM section does not save to the same bytes";
 }
 
