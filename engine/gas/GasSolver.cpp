@@ -45,7 +45,8 @@ GasSolver::GasSolver(std::shared_ptr<const mesh::Mesh> mesh, GasSettings setting
       pressureCoefficient_(ScalarField::Ones(mesh_->nCells())) {
     const mesh::Mesh& m = *mesh_;
     pressureGradientValues_ = VectorField::Zero(m.nCells(), 3);
-    pressureHessian_ = HessianField::Zero(m.nCells(), 6);
+    // Read by the face corrections before the first pressure gradient when there is no momentum predictor.
+    if (gradientOrder_ == GradientOrder::Quadratic) pressureHessian_ = HessianField::Zero(m.nCells(), 6);
     for (mesh::Index b = 0; b < m.nBoundaryFaces(); ++b) {
         const mesh::Index f = m.nInternalFaces + b;
         const PatchCondition& condition = boundary_.of(m, f);

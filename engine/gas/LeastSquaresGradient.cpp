@@ -152,7 +152,8 @@ void LeastSquaresGradient::compute(const double* cellValues, const double* bound
                                    HessianField& hessian) const {
     const mesh::Mesh& mesh = mesh_;
     gradient.resize(mesh.nCells(), 3);
-    hessian.setZero(mesh.nCells(), 6);
+    // Cells that fall back to the linear fit keep a zero Hessian; in linear order nobody reads it.
+    if (order_ == GradientOrder::Quadratic) hessian.setZero(mesh.nCells(), 6);
     parallelFor(mesh.nCells(), [&](std::int64_t c) {
         if (order_ == GradientOrder::Quadratic && quadratic_[c]) {
             const double h = lengthScale_[c];

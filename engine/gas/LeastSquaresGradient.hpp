@@ -38,8 +38,8 @@ public:
                          GradientOrder order = GradientOrder::Linear);
     GradientOrder order() const { return order_; }
     // gradient (nCells x 3) of cell values with the given boundary-face values (nBoundaryFaces; entries of
-    // left-out faces are ignored). The Hessian (nCells x 6) is filled in quadratic order and set to zero
-    // in linear order.
+    // left-out faces are ignored). The Hessian (nCells x 6) is filled in quadratic order (zero for cells on
+    // the linear fallback) and left untouched in linear order, where faceCorrection() does not read it.
     void compute(const double* cellValues, const double* boundaryValues, VectorField& gradient, HessianField& hessian) const;
     // The explicit part of the face-normal gradient times area,
     //   (grad phi)_f . S_f = orthogonal_f (phi_N - phi_P) + faceCorrection(f),
