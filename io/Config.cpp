@@ -455,6 +455,7 @@ GasParams readGas(Section& section) {
     gas.voidage = section.take<double>("voidage");
     gas.convection = section.take<std::string>("convection");
     gas.gradient = section.take<std::string>("gradient");
+    gas.velocityUpdate = section.take<std::string>("velocity_update");
     gas.timeScheme = section.take<std::string>("time_scheme");
     gas.correctors = static_cast<int>(section.take<long long>("correctors"));
     gas.outerCorrectors = static_cast<int>(section.take<long long>("outer_correctors"));
@@ -684,7 +685,8 @@ Values boundaryValues(const BoundaryParams& boundary) {
 Values gasValues(const GasParams& gas) {
     return {{"density", gas.density}, {"viscosity", gas.viscosity}, {"dt", gas.dt}, {"turbulence", gas.turbulence},
             {"momentum_model", gas.momentumModel}, {"voidage", gas.voidage},
-            {"convection", gas.convection}, {"gradient", gas.gradient}, {"time_scheme", gas.timeScheme}, {"correctors", static_cast<long long>(gas.correctors)},
+            {"convection", gas.convection}, {"gradient", gas.gradient},
+            {"velocity_update", gas.velocityUpdate}, {"time_scheme", gas.timeScheme}, {"correctors", static_cast<long long>(gas.correctors)},
             {"outer_correctors", static_cast<long long>(gas.outerCorrectors)},
             {"non_orthogonal_correctors", static_cast<long long>(gas.nonOrthogonalCorrectors)},
             {"velocity_relaxation", gas.velocityRelaxation}, {"pressure_relaxation", gas.pressureRelaxation},

@@ -1,6 +1,6 @@
 // The coupling's checkpoint section. Within a coupling step every array is recomputed from the DEM and
 // gas state before it is read (voidage → drag → exchange), and the exchange fields the next gas step
-// reads are saved by the gas section (GasState), the held fluid force by the DEM section. What only the
+// reads are saved by the gas section (GasState), the fluid forces and drag impulses by the DEM section. What only the
 // coupling carries across steps are its run counters: the clamped-cell total and the smallest unclamped
 // voidage of the run (summary.json "health" and "coupling"), which a restart would otherwise start from
 // zero. The per-cell and per-parcel results are saved too, so that output written before the first
@@ -24,7 +24,7 @@ namespace ck = graph::checkpoint;
 namespace column = dem::column;
 
 // Bumped whenever the section's contents change, so an older file is refused by name, not misread.
-constexpr std::uint32_t kCouplingSectionLayout = 1;
+constexpr std::uint32_t kCouplingSectionLayout = 2;
 
 template <class T>
 void readCellColumn(std::istream& in, std::vector<T>& values, std::size_t cells, const char* what) {
@@ -51,7 +51,13 @@ void CouplingSystem::saveCheckpoint(std::ostream& out) const {
     column::write(out, pressureForce_);
     column::write(out, gasSource_);
     column::write(out, parcelCoefficient_);
+    column::write(out, subStepCoefficient_);
+    column::write(out, parcelGasVelocity_);
     column::write(out, correction_);
+    for (const Vec3* v : {&chargedToGas_, &receivedByParcels_, &predictedImpulse_})
+        for (int d = 0; d < 3; ++d) ck::write(out, (*v)[d]);
+    ck::write(out, momentumScale_);
+    ck::write(out, predictedScale_);
     ck::write<std::int64_t>(out, clampedCells_);
     ck::write<std::int64_t>(out, clampedTotal_);
     ck::write<std::int64_t>(out, spreadCells_);
@@ -72,9 +78,15 @@ void CouplingSystem::loadCheckpoint(std::istream& in) {
     readParcelColumn(in, pressureForce_, parcels, "pressure_force");
     readParcelColumn(in, gasSource_, parcels, "gas_source");
     readParcelColumn(in, parcelCoefficient_, parcels, "parcel_coefficient");
+    readParcelColumn(in, subStepCoefficient_, parcels, "sub_step_coefficient");
+    readParcelColumn(in, parcelGasVelocity_, parcels, "parcel_gas_velocity");
     column::read(in, correction_);   // empty without a drag correction
     if (!correction_.empty() && correction_.size() != parcels)
         throw std::runtime_error(fmt::format("coupling column 'correction' holds {} entries, the drag column {}", correction_.size(), parcels));
+    for (Vec3* v : {&chargedToGas_, &receivedByParcels_, &predictedImpulse_})
+        for (int d = 0; d < 3; ++d) (*v)[d] = ck::read<double>(in);
+    momentumScale_ = ck::read<double>(in);
+    predictedScale_ = ck::read<double>(in);
     clampedCells_ = ck::read<std::int64_t>(in);
     clampedTotal_ = ck::read<std::int64_t>(in);
     spreadCells_ = ck::read<std::int64_t>(in);

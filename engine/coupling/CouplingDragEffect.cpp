@@ -1,5 +1,6 @@
 // coupling.drag: drag (implicit on the parcel side) and the Model A pressure-gradient force per parcel,
-// from the gas of step n+1 and the parcels' non-fluid force of their last gather.
+// from the gas of step n+1 and the parcels' non-fluid force averaged over the sub-steps since the last
+// coupling (DemSystem::averageNonFluidForce).
 #include "engine/coupling/CouplingSetup.hpp"
 #include "engine/dem/DemSetup.hpp"
 #include "engine/graph/Effect.hpp"
@@ -20,7 +21,7 @@ std::vector<graph::Task> makeTasks(const CaseParams& params, graph::SimulationSt
         const std::size_t n = dem.parcels.size();
         nonFluid->resize(n);
         for (std::size_t i = 0; i < n; ++i)
-            (*nonFluid)[i] = dem.parcels.force[i] - (i < dem.fluidForce.size() ? dem.fluidForce[i] : Vec3::Zero());
+            (*nonFluid)[i] = dem.averageNonFluidForce(i);
         coupling.computeDrag(dem.parcels, *nonFluid, gasFieldsOf(gasSolverOf(state)), context.dt);
     };
     return {task};

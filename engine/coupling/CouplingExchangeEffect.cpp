@@ -1,5 +1,5 @@
-// coupling.exchange: per-cell K_k and explicit source for the gas's next step (semi-implicit drag), and
-// the held fluid force the DEM adds in its next sub-steps.
+// coupling.exchange: per-cell K_k and explicit source for the gas's next step (semi-implicit drag), and the
+// fluid forces the DEM integrates in its next sub-steps (pressure force held, drag implicit per sub-step).
 #include "engine/coupling/CouplingSetup.hpp"
 #include "engine/dem/DemSetup.hpp"
 #include "engine/graph/Effect.hpp"
@@ -14,16 +14,17 @@ std::vector<graph::Task> makeTasks(const CaseParams& params, graph::SimulationSt
     task.name = "coupling.exchange";
     task.reads = {"coupling.parcel_drag"};
     task.writes = {"coupling.exchange_coefficient", "coupling.exchange_source", "coupling.fluid_force"};
-    task.body = [&coupling, &dem, &state](const graph::StepContext&) {
-        coupling.exchange(dem.parcels.size(), dem.parcels.cell);
+    task.body = [&coupling, &dem, &state](const graph::StepContext& context) {
         gas::GasState& gas = gasSolverOf(state).state();
+        coupling.exchange(dem.parcels.size(), dem.parcels.cell, &dem.fluid, &gas.velocity, context.dt);
         const auto& k = coupling.exchangeCoefficient();
         const auto& s = coupling.exchangeSource();
         for (std::size_t c = 0; c < k.size(); ++c) {
             gas.exchangeCoefficient[static_cast<long>(c)] = k[c];
             gas.exchangeSource.row(static_cast<long>(c)) = s[c].transpose();
         }
-        coupling.writeFluidForce(dem.fluidForce);
+        const CouplingSystem::ParcelFluidForces f = coupling.parcelFluidForces();
+        dem.setFluidForces(f.pressureForce, f.coefficient, f.gasVelocity, f.predictedDrag, dem.parcels.cell, context.dt);
     };
     return {task};
 }

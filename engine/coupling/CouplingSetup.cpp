@@ -25,8 +25,8 @@ CouplingSystem& couplingSystemOf(const CaseParams& params, graph::SimulationStat
     if (!locator) locator = &state.emplace<mesh::PointLocator>(*state.mesh);
     CouplingSystem& coupling =
         state.emplace<CouplingSystem>(CouplingSettings::fromParams(params), state.mesh, *locator, params.caseDir);
-    // The DEM adds the held fluid force only when the column exists.
-    dem.fluidForce.assign(dem.parcels.size(), Vec3::Zero());
+    // The DEM integrates fluid forces only when its columns exist.
+    dem.fluid.enable(dem.parcels.size());
 
     if (const mesh::CellClusters* clusters = coupling.clusters()) {
         auto ids = std::make_shared<std::vector<std::int64_t>>(clusters->clusterOfCell.begin(), clusters->clusterOfCell.end());
@@ -34,7 +34,7 @@ CouplingSystem& couplingSystemOf(const CaseParams& params, graph::SimulationStat
     }
     auto dragOut = std::make_shared<std::vector<double>>();
     state.parcelFields.push_back({"drag_force", 3, [&coupling, &dem, dragOut] {
-                                      const auto& f = coupling.dragForce();
+                                      const auto& f = dem.fluid.dragForce;   // at the parcel's current velocity
                                       dragOut->assign(3 * dem.parcels.size(), 0.0);
                                       for (std::size_t i = 0; i < std::min(f.size(), dem.parcels.size()); ++i)
                                           for (int d = 0; d < 3; ++d) (*dragOut)[3 * i + d] = f[i][d];
@@ -44,12 +44,17 @@ CouplingSystem& couplingSystemOf(const CaseParams& params, graph::SimulationStat
     state.summaryCounts["coupling.clamped_cells_last_step"] = [&coupling] { return coupling.clampedCells(); };
     state.summaryCounts["coupling.spread_cells_last_step"] = [&coupling] { return coupling.spreadCells(); };
     state.summaryValues["coupling.min_voidage_unclamped"] = [&coupling] { return coupling.minVoidageSeen(); };
+    // |charged to the gas + received by the parcels| over the run, relative to the summed predicted impulses.
+    state.summaryValues["coupling.drag_momentum_mismatch"] = [&coupling] {
+        const double scale = coupling.momentumScale();
+        return scale > 0.0 ? (coupling.momentumChargedToGas() + coupling.momentumReceivedByParcels()).norm() / scale : 0.0;
+    };
     // After the DEM section (demSystemOf above registers it first), so a restart restores the parcels first.
     state.checkpointSections.push_back({"coupling", [&coupling](std::ostream& out) { coupling.saveCheckpoint(out); },
                                         [&coupling](std::istream& in) { coupling.loadCheckpoint(in); }});
     state.memory.push_back({"coupling", [&coupling] {
                                 const std::size_t cells = coupling.voidage().size(), parcels = coupling.dragForce().size();
-                                return cells * (3 * sizeof(double) + sizeof(Vec3)) + parcels * (3 * sizeof(Vec3) + 2 * sizeof(double));
+                                return cells * (3 * sizeof(double) + 2 * sizeof(Vec3)) + parcels * (4 * sizeof(Vec3) + 3 * sizeof(double));
                             }});
     return coupling;
 }

@@ -106,6 +106,8 @@ void CouplingSystem::computeDrag(const dem::ParcelArrays& parcels, const std::ve
     pressureForce_.resize(n);
     gasSource_.resize(n);
     parcelCoefficient_.resize(n);
+    subStepCoefficient_.resize(n);
+    parcelGasVelocity_.resize(n);
     const bool corrected = emms_ && correction_.size() == n;
     const Vec3 hydrostatic = settings_.gasDensity * settings_.gravity;
     tbb::parallel_for(std::size_t(0), n, [&](std::size_t i) {
@@ -118,6 +120,7 @@ void CouplingSystem::computeDrag(const dem::ParcelArrays& parcels, const std::ve
         }
         if (c < 0) {   // not in the mesh: no gas to exchange with
             dragForce_[i] = Vec3::Zero(); gasSource_[i] = Vec3::Zero(); parcelCoefficient_[i] = 0.0;
+            subStepCoefficient_[i] = 0.0; parcelGasVelocity_[i] = Vec3::Zero();
             return;
         }
         ParcelDragInput in;
@@ -132,10 +135,28 @@ void CouplingSystem::computeDrag(const dem::ParcelArrays& parcels, const std::ve
         dragForce_[i] = out.force;
         gasSource_[i] = out.gasSource;
         parcelCoefficient_[i] = out.coefficient;
+        subStepCoefficient_[i] = settings_.implicitDrag ? out.fullCoefficient : 0.0;
+        parcelGasVelocity_[i] = in.gasVelocity;
     });
 }
 
-void CouplingSystem::exchange(std::size_t nParcels, const std::vector<std::int32_t>& cells) {
+void CouplingSystem::exchange(std::size_t nParcels, const std::vector<std::int32_t>& cells,
+                              const dem::FluidForces* received, const gas::VectorField* gasVelocity, double dt) {
+    const std::size_t nCells = cellCoefficient_.size();
+    // Bookkeeping of the gas step that just ended (serial in parcel order: thread-independent): what the
+    // gas was charged, Σ V (S − K u^{n+1}) Δt, against what the parcels received, the prediction handed
+    // over plus each parcel's impulse beyond it.
+    if (received && received->enabled() && dt > 0.0) {
+        for (std::size_t i = 0; i < received->unchargedImpulse.size(); ++i)
+            if (received->couplingCell[i] >= 0) receivedByParcels_ += received->unchargedImpulse[i];
+        for (const Vec3& j : received->removedImpulse) receivedByParcels_ += j;
+        receivedByParcels_ += predictedImpulse_;
+        for (std::size_t c = 0; c < nCells; ++c) {
+            const Vec3 u = gasVelocity ? rowOf(gasVelocity, static_cast<std::int32_t>(c)) : Vec3::Zero();
+            chargedToGas_ += (mesh_->cellVolumes[c] * dt) * (cellSource_[c] - cellCoefficient_[c] * u);
+        }
+        momentumScale_ += predictedScale_;
+    }
     std::fill(cellCoefficient_.begin(), cellCoefficient_.end(), 0.0);
     std::fill(cellSource_.begin(), cellSource_.end(), Vec3::Zero());
     for (std::size_t i = 0; i < nParcels; ++i) {
@@ -144,16 +165,19 @@ void CouplingSystem::exchange(std::size_t nParcels, const std::vector<std::int32
         cellCoefficient_[c] += parcelCoefficient_[i];
         cellSource_[c] += gasSource_[i];
     }
-    for (std::size_t c = 0; c < cellCoefficient_.size(); ++c) {
+    for (std::size_t c = 0; c < nCells; ++c) {
         const double inverseVolume = 1.0 / mesh_->cellVolumes[c];
         cellCoefficient_[c] *= inverseVolume;
         cellSource_[c] *= inverseVolume;
     }
-}
-
-void CouplingSystem::writeFluidForce(std::vector<Vec3>& fluidForce) const {
-    fluidForce.resize(dragForce_.size());
-    for (std::size_t i = 0; i < dragForce_.size(); ++i) fluidForce[i] = dragForce_[i] + pressureForce_[i];
+    // The prediction handed to the DEM with these fields (parcelFluidForces), for the bookkeeping above.
+    predictedImpulse_ = Vec3::Zero();
+    predictedScale_ = 0.0;
+    for (std::size_t i = 0; i < nParcels; ++i) {
+        if (cells[i] < 0) continue;
+        predictedImpulse_ += dt * dragForce_[i];
+        predictedScale_ += dt * dragForce_[i].norm();
+    }
 }
 
 } // namespace cgdem::coupling

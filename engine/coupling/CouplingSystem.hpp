@@ -17,6 +17,7 @@
 #include "engine/coupling/EmmsCorrection.hpp"
 #include "engine/coupling/ParcelDrag.hpp"
 #include "engine/coupling/VoidageMapping.hpp"
+#include "engine/dem/FluidForces.hpp"
 #include "engine/dem/ParcelArrays.hpp"
 #include "engine/gas/CellFields.hpp"
 #include "engine/graph/CaseParams.hpp"
@@ -70,9 +71,20 @@ public:
     void correct(const dem::ParcelArrays& parcels, const GasFields& gas);   // only with a correction
     void computeDrag(const dem::ParcelArrays& parcels, const std::vector<Vec3>& nonFluidForce, const GasFields& gas,
                      double dt);
-    void exchange(std::size_t nParcels, const std::vector<std::int32_t>& cells);
-    // The held fluid force per parcel (drag + pressure gradient) [N].
-    void writeFluidForce(std::vector<Vec3>& fluidForce) const;
+    // Cell K_k and S_k for the next gas step: the parcels' predicted drag (ParcelDrag.hpp) linearised in the
+    // gas velocity. With `received` (the DEM's fluid columns at the end of the gas step dt that just ended)
+    // and that step's gas velocity, the run's momentum bookkeeping is updated first.
+    void exchange(std::size_t nParcels, const std::vector<std::int32_t>& cells,
+                  const dem::FluidForces* received = nullptr, const gas::VectorField* gasVelocity = nullptr,
+                  double dt = 0.0);
+    // Hands the fluid forces of the next gas step to the DEM (DemSystem::setFluidForces arguments).
+    struct ParcelFluidForces {
+        const std::vector<Vec3>& pressureForce;
+        const std::vector<double>& coefficient;   // K_i for the implicit sub-steps, 0 = hold predictedDrag
+        const std::vector<Vec3>& gasVelocity;
+        const std::vector<Vec3>& predictedDrag;
+    };
+    ParcelFluidForces parcelFluidForces() const { return {pressureForce_, subStepCoefficient_, parcelGasVelocity_, dragForce_}; }
 
     // --- results
     const std::vector<double>& solids() const { return solids_; }                  // S_k before clamping [m³]
@@ -81,7 +93,7 @@ public:
     const std::vector<Vec3>& exchangeSource() const { return cellSource_; }               // S_k [N/m³]
     const std::vector<Vec3>& dragForce() const { return dragForce_; }             // per parcel [N]
     const std::vector<Vec3>& pressureForce() const { return pressureForce_; }     // per parcel [N]
-    const std::vector<double>& parcelCoefficient() const { return parcelCoefficient_; }   // K'_i [kg/s]
+    const std::vector<double>& parcelCoefficient() const { return parcelCoefficient_; }   // K_i [kg/s]
     const std::vector<double>& correctionFactor() const { return correction_; }   // H_d per parcel (or empty)
     const mesh::CellClusters* clusters() const { return clusters_ ? &*clusters_ : nullptr; }
     const EmmsCorrection* emms() const { return emms_.get(); }
@@ -90,6 +102,15 @@ public:
     long long clampedCellsTotal() const { return clampedTotal_; }  // over the run
     long long spreadCells() const { return spreadCells_; }
     double minVoidageSeen() const { return minVoidageSeen_; }      // smallest ε before clamping, over the run
+    // Drag momentum over the run [N s]: charged to the gas (Σ V (S − K u^{n+1}) Δt) and received by the
+    // parcels (Σ ∫ K (u − v) dt of their sub-steps). They differ by the semi-implicit lag of the gas side
+    // (−K (u^{n+1} − u^n)) and by the sub-steps' departure from the single-step prediction; both vanish in
+    // a steady state. Charging the difference to the gas in the next step would balance them exactly, but
+    // as an explicit source of order K Δu it is unstable for a packed fine powder, so it is reported, not
+    // applied.
+    Vec3 momentumChargedToGas() const { return chargedToGas_; }
+    Vec3 momentumReceivedByParcels() const { return receivedByParcels_; }
+    double momentumScale() const { return momentumScale_; }        // Σ |predicted impulse| per step
 
     // The checkpoint section "coupling" (CouplingCheckpoint.cpp): every array and run counter above, so a
     // restored system is the one the uninterrupted run holds (output fields and summary figures included).
@@ -109,8 +130,12 @@ private:
     std::unique_ptr<DiffusionSmoothing> diffusion_;
     std::vector<double> solids_, voidage_, cellCoefficient_;
     std::vector<Vec3> cellSource_;
-    std::vector<double> correction_, parcelCoefficient_;
-    std::vector<Vec3> dragForce_, pressureForce_, gasSource_;
+    std::vector<double> correction_, parcelCoefficient_, subStepCoefficient_;
+    std::vector<Vec3> dragForce_, pressureForce_, gasSource_, parcelGasVelocity_;
+    Vec3 chargedToGas_ = Vec3::Zero(), receivedByParcels_ = Vec3::Zero();
+    double momentumScale_ = 0.0;
+    Vec3 predictedImpulse_ = Vec3::Zero();   // Σ Δt F_predicted handed to the DEM at the last exchange
+    double predictedScale_ = 0.0;
     long long clampedCells_ = 0, clampedTotal_ = 0, spreadCells_ = 0;
     double minVoidageSeen_ = 1.0;
 };

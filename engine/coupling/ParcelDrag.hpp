@@ -14,9 +14,16 @@
 // of a scalar relaxation with a force decreasing in v is stable and monotone for any Δt: v^{n+1} lies
 // between v^n and the equilibrium, so a settling parcel approaches its terminal velocity without overshoot
 // even at Δt ≫ τ_p (fine powders), where the coefficient lagged at the old slip overshoots above Stokes
-// flow. It equals the explicit form as a → 0. F_other is the non-fluid force of the last DEM gather
-// (contacts, gravity) plus the pressure-gradient force.
-// The gas receives exactly −F_drag, linearised as −K' u + (K' v^n + a/(1 + a) F_other) (MomentumExchange).
+// flow. It equals the explicit form as a → 0. F_other is the non-fluid force (contacts, walls, gravity)
+// averaged over the sub-steps of the last gas step, plus the pressure-gradient force.
+// This single step over Δt is the gas's prediction of the parcel's response: the gas gets −F_drag at the
+// gas velocity u^n it was evaluated with, linearised with the full K, −K u + (K u^n − F_drag): at u = u^n
+// exactly −F_drag. The full K, not the free parcel's K' = K/(1 + a), is the response of a parcel held by
+// its contacts (a packed bed), and it keeps the explicit part a velocity-sized K (u^n − w^{n+1}); with K'
+// the gas would balance a/(1 + a) F_other, the contact support amplified by 1 + a ≫ 1 for a fine powder,
+// against its pressure gradient, and every discretisation difference between the two becomes a jet. The parcel itself integrates K (u − v) implicitly in
+// every DEM sub-step with its current contact forces (engine/dem/FluidForces.hpp); the two differ by the
+// sub-steps' departure from this prediction, reported as coupling.drag_momentum_mismatch.
 #include <functional>
 
 #include "mesh/Mesh.hpp"
@@ -38,8 +45,9 @@ struct ParcelDragInput {
 
 struct ParcelDragResult {
     Vec3 force = Vec3::Zero();           // F_drag on the parcel [N]
-    double coefficient = 0.0;            // K' (implicit) or K_i (explicit) [kg/s]
-    Vec3 gasSource = Vec3::Zero();       // the explicit part the gas gets: K' v + a/(1 + a) F_other [N]
+    double coefficient = 0.0;            // the gas's implicit coefficient K_i [kg/s]
+    double fullCoefficient = 0.0;        // K_i at the slip below, before the implicit factor [kg/s]
+    Vec3 gasSource = Vec3::Zero();       // the explicit part the gas gets: K u^n − F_drag [N]
     double slip = 0.0;                   // the slip speed K_i was evaluated at [m/s]
 };
 

@@ -13,7 +13,7 @@ namespace ck = graph::checkpoint;
 
 namespace {
 // Bumped whenever the layout below changes; io/Checkpoint's file version covers only the framing.
-constexpr std::uint32_t kDemSectionLayout = 1;
+constexpr std::uint32_t kDemSectionLayout = 2;
 
 // A column that is either unused (empty) or one entry per parcel / pair.
 template <class T>
@@ -56,7 +56,7 @@ void NeighbourList::loadCheckpoint(std::istream& in, std::size_t parcelCount) {
 void DemSystem::saveCheckpoint(std::ostream& out) const {
     ck::write(out, kDemSectionLayout);
     parcels.saveCheckpoint(out);
-    column::write(out, fluidForce);
+    fluid.saveCheckpoint(out);
     column::write(out, wallParcels);
     column::write(out, wallForce);
     column::write(out, wallTorque);
@@ -85,7 +85,7 @@ void DemSystem::loadCheckpoint(std::istream& in) {
         throw std::runtime_error(fmt::format("DEM section layout {}, this cgdem reads layout {}", layout, kDemSectionLayout));
     parcels.loadCheckpoint(in);
     const std::size_t n = parcels.size();
-    readOptional(in, fluidForce, n, "fluid_force");
+    fluid.loadCheckpoint(in, n);
     column::read(in, wallParcels);
     for (std::size_t k = 0; k < wallParcels.size(); ++k)
         if (wallParcels[k] >= n || (k > 0 && wallParcels[k] <= wallParcels[k - 1]))

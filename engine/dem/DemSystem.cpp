@@ -81,7 +81,7 @@ std::size_t DemSystem::insert(const Vec3& position, const Vec3& velocity, double
     const double radius = 0.5 * l * primaryDiameter;
     const double mass = settings_.density * (4.0 / 3.0) * M_PI * radius * radius * radius;
     const std::size_t i = parcels.add(position, velocity, radius, mass, primaryDiameter, l, 0, nextId_++);
-    if (!fluidForce.empty()) fluidForce.push_back(Vec3::Zero());
+    fluid.pushParcel();
     ++counters.inserted;
     forcesCurrent_ = false;
     neighbours.invalidate();
@@ -97,11 +97,7 @@ void DemSystem::remove(const std::vector<char>& removeMask, bool exited) {
     }
     if (removed == 0) return;
     parcels.compact(keep);
-    if (!fluidForce.empty()) {
-        std::size_t out = 0;
-        for (std::size_t i = 0; i < keep.size(); ++i) if (keep[i]) fluidForce[out++] = fluidForce[i];
-        fluidForce.resize(out);
-    }
+    fluid.compact(keep);
     (exited ? counters.exited : counters.lost) += removed;
     clearWallForces();
     if (onReorder) {
@@ -215,10 +211,7 @@ void DemSystem::updateNeighbours() {
         const double maxRadius = *std::max_element(parcels.radius.begin(), parcels.radius.end());
         const std::vector<std::size_t> order = NeighbourList::spatialOrder(parcels, 2.0 * maxRadius + skin);
         parcels.permute(order);
-        if (!fluidForce.empty()) {
-            std::vector<Vec3> copy = fluidForce;
-            for (std::size_t k = 0; k < order.size(); ++k) fluidForce[k] = copy[order[k]];
-        }
+        fluid.permute(order);
         clearWallForces();
         if (onReorder) onReorder(order);
     }
@@ -312,7 +305,7 @@ void DemSystem::computeRolling(double dt) {
 void DemSystem::gather() {
     const bool rotation = parcels.rotation;
     const bool rolling = rolling_ != nullptr;
-    const bool fluid = !fluidForce.empty();
+    const bool withFluid = fluid.enabled();
     const Vec3 g = settings_.gravity;
     tbb::parallel_for(Range(0, parcels.size(), grain), [&](const Range& r) {
         // The near-wall parcels of this chunk, walked along with i (wallParcels is increasing).
@@ -338,7 +331,7 @@ void DemSystem::gather() {
                 ++wall;
             }
             force += parcels.mass[i] * g;
-            if (fluid) force += fluidForce[i];
+            if (withFluid) force += fluid.heldForce[i];   // the drag joins in finish()
             parcels.force[i] = force;
             if (rotation) parcels.torque[i] = torque;
         }
@@ -352,17 +345,67 @@ void DemSystem::computeForces() {
     if (wallContacts) wallContacts(0.0);
     computeRolling(0.0);
     gather();
+    if (fluid.enabled()) {
+        tbb::parallel_for(Range(0, parcels.size(), grain), [&](const Range& r) {
+            for (std::size_t i = r.begin(); i < r.end(); ++i) {
+                const double k = fluid.dragCoefficient[i];
+                if (k > 0.0) fluid.dragForce[i] = k * (fluid.gasVelocity[i] - parcels.velocity[i]);
+                parcels.force[i] += fluid.dragForce[i];
+            }
+        });
+    }
+}
+
+Vec3 DemSystem::averageNonFluidForce(std::size_t i) const {
+    if (!fluid.enabled() || !(fluid.elapsed > 0.0)) return nonFluidForce(i);
+    return fluid.otherImpulse[i] / fluid.elapsed;
+}
+
+Vec3 DemSystem::nonFluidForce(std::size_t i) const {
+    if (!fluid.enabled()) return parcels.force[i];
+    return parcels.force[i] - fluid.heldForce[i] - fluid.dragForce[i];
+}
+
+void DemSystem::setFluidForces(const std::vector<Vec3>& pressureForce, const std::vector<double>& coefficient,
+                               const std::vector<Vec3>& gasVelocity, const std::vector<Vec3>& predictedDrag,
+                               const std::vector<std::int32_t>& cells, double dt) {
+    const std::size_t n = parcels.size();
+    if (pressureForce.size() != n || coefficient.size() != n || gasVelocity.size() != n || predictedDrag.size() != n ||
+        cells.size() != n)
+        throw std::logic_error("DemSystem::setFluidForces: columns of another parcel count");
+    if (!fluid.enabled()) fluid.enable(n);
+    const bool current = forcesCurrent_;
+    for (std::size_t i = 0; i < n; ++i) {
+        const Vec3 other = current ? nonFluidForce(i) : Vec3::Zero();
+        fluid.heldForce[i] = pressureForce[i];
+        fluid.dragCoefficient[i] = coefficient[i];
+        fluid.gasVelocity[i] = gasVelocity[i];
+        fluid.dragForce[i] = coefficient[i] > 0.0 ? Vec3(coefficient[i] * (gasVelocity[i] - parcels.velocity[i])) : predictedDrag[i];
+        fluid.couplingCell[i] = cells[i];
+        fluid.unchargedImpulse[i] = -dt * predictedDrag[i];
+        fluid.otherImpulse[i].setZero();
+        if (current) parcels.force[i] = other + fluid.heldForce[i] + fluid.dragForce[i];
+    }
+    fluid.clearRemoved();
+    fluid.elapsed = 0.0;
 }
 
 void DemSystem::drift(double dt) {
     if (!forcesCurrent_) computeForces();
     const bool rotation = parcels.rotation;
+    const bool withFluid = fluid.enabled();
     const bool stale = neighbours.stale(parcels.size());
     const bool movedFar = tbb::parallel_reduce(
         Range(0, parcels.size(), grain), stale,
         [&](const Range& r, bool moved) {
             for (std::size_t i = r.begin(); i < r.end(); ++i) {
-                parcels.velocity[i] += (0.5 * dt / parcels.mass[i]) * parcels.force[i];
+                if (withFluid && fluid.dragCoefficient[i] > 0.0) {
+                    // The implicit drag acts in finish() only (FluidForces.hpp).
+                    parcels.velocity[i] += (0.5 * dt / parcels.mass[i]) * (parcels.force[i] - fluid.dragForce[i]);
+                } else {
+                    parcels.velocity[i] += (0.5 * dt / parcels.mass[i]) * parcels.force[i];
+                    if (withFluid) fluid.unchargedImpulse[i] += (0.5 * dt) * fluid.dragForce[i];
+                }
                 parcels.position[i] += dt * parcels.velocity[i];
                 if (rotation) parcels.angularVelocity[i] += (0.5 * dt / parcels.inertia[i]) * parcels.torque[i];
                 if (!moved) moved = neighbours.movedFar(i, parcels.position[i]);
@@ -375,13 +418,32 @@ void DemSystem::drift(double dt) {
 
 void DemSystem::finish(double dt, long step) {
     const bool rotation = parcels.rotation;
+    const bool withFluid = fluid.enabled();
     // First parcel (lowest index) with a non-finite state, or size() if none: deterministic.
     const std::size_t n = parcels.size();
     const std::size_t bad = tbb::parallel_reduce(
         Range(0, n, grain), n,
         [&](const Range& r, std::size_t found) {
             for (std::size_t i = r.begin(); i < r.end(); ++i) {
-                parcels.velocity[i] += (0.5 * dt / parcels.mass[i]) * parcels.force[i];
+                const double halfKick = 0.5 * dt / parcels.mass[i];
+                if (withFluid) {
+                    fluid.otherImpulse[i] += dt * (parcels.force[i] - fluid.heldForce[i]);
+                    const double k = fluid.dragCoefficient[i];
+                    if (k > 0.0) {
+                        // Backward Euler of the drag over the whole sub-step (FluidForces.hpp).
+                        const double kick = 2.0 * halfKick;
+                        parcels.velocity[i] = (parcels.velocity[i] + halfKick * parcels.force[i] + kick * k * fluid.gasVelocity[i]) /
+                                              (1.0 + kick * k);
+                        fluid.dragForce[i] = k * (fluid.gasVelocity[i] - parcels.velocity[i]);
+                        fluid.unchargedImpulse[i] += dt * fluid.dragForce[i];
+                    } else {
+                        parcels.velocity[i] += halfKick * (parcels.force[i] + fluid.dragForce[i]);
+                        fluid.unchargedImpulse[i] += (0.5 * dt) * fluid.dragForce[i];
+                    }
+                    parcels.force[i] += fluid.dragForce[i];
+                } else {
+                    parcels.velocity[i] += halfKick * parcels.force[i];
+                }
                 if (rotation) parcels.angularVelocity[i] += (0.5 * dt / parcels.inertia[i]) * parcels.torque[i];
                 const bool finite = parcels.position[i].allFinite() && parcels.velocity[i].allFinite() &&
                                     (!rotation || parcels.angularVelocity[i].allFinite());
@@ -392,6 +454,7 @@ void DemSystem::finish(double dt, long step) {
         [](std::size_t a, std::size_t b) { return std::min(a, b); });
     ++steps_;
     ++stepsInProcess_;
+    if (withFluid) fluid.elapsed += dt;
     if (bad < n)
         throw InstabilityError(fmt::format(
             "DEM step {} (sub-step {} of this run): parcel id {} has a non-finite position or velocity "
@@ -427,7 +490,7 @@ std::size_t DemSystem::memoryBytes() const {
     return parcels.memoryBytes() + neighbours.memoryBytes() + bytes(pairs.tangentialSpring) +
            bytes(pairs.rollingSpring) + bytes(pairs.force) + bytes(pairs.torqueFirst) + bytes(pairs.torqueSecond) +
            bytes(pairs.normal) + bytes(pairs.normalForce) + bytes(pairs.normalStiffness) +
-           bytes(pairs.rollingTorque) + bytes(fluidForce) + bytes(wallParcels) + bytes(wallForce) + bytes(wallTorque) + bytes(oldIds_);
+           bytes(pairs.rollingTorque) + fluid.memoryBytes() + bytes(wallParcels) + bytes(wallForce) + bytes(wallTorque) + bytes(oldIds_);
 }
 
 std::size_t DemSystem::bytesPerParcel() const {

@@ -15,6 +15,7 @@
 #include "engine/dem/CoarseGraining.hpp"
 #include "engine/dem/ContactLaw.hpp"
 #include "engine/dem/ContactModel.hpp"
+#include "engine/dem/FluidForces.hpp"
 #include "engine/dem/NeighbourList.hpp"
 #include "engine/dem/ParcelArrays.hpp"
 #include "engine/dem/RollingModel.hpp"
@@ -55,8 +56,19 @@ public:
 
     const DemSettings& settings() const { return settings_; }
     ParcelArrays parcels;
-    // Held external force per parcel (coupling.fluid_force, a previous-step value); empty = no gas.
-    std::vector<Vec3> fluidForce;
+    // The gas's forces per parcel (coupling.fluid_force of the previous coupling); disabled = no gas.
+    FluidForces fluid;
+    // F_other of parcel i: contacts and gravity of its last gather, without the fluid forces [N].
+    Vec3 nonFluidForce(std::size_t i) const;
+    // Its average since the last coupling (FluidForces::otherImpulse); the instantaneous one before any.
+    Vec3 averageNonFluidForce(std::size_t i) const;
+    // Sets the fluid forces of the next gas step of length dt (FluidForces.hpp) and brings the parcels' force
+    // up to date, so the first half-kick already sees them. predictedDrag[i] is the drag the gas was charged
+    // for parcel i (held as the drag itself where coefficient[i] = 0); otherwise the drag is K (u − v) at
+    // the current velocity, integrated implicitly.
+    void setFluidForces(const std::vector<Vec3>& pressureForce, const std::vector<double>& coefficient,
+                        const std::vector<Vec3>& gasVelocity, const std::vector<Vec3>& predictedDrag,
+                        const std::vector<std::int32_t>& cells, double dt);
 
     // Adds one parcel of this system's material with diameter l d0 at rest; counts it as inserted.
     std::size_t insert(const Vec3& position, const Vec3& velocity, double primaryDiameter);
@@ -115,8 +127,8 @@ public:
     std::size_t memoryBytes() const;
     std::size_t bytesPerParcel() const;   // parcel columns + neighbour/pair arrays per parcel, at current size
 
-    // Everything a bitwise-identical continuation needs (engine/dem/DemCheckpoint.cpp): parcel columns, held
-    // fluid and wall forces, counters, the next id, the neighbour list with its reference positions and the
+    // Everything a bitwise-identical continuation needs (engine/dem/DemCheckpoint.cpp): parcel columns, fluid
+    // forces with their drag impulses, wall forces, counters, the next id, the neighbour list with its reference positions and the
     // ids it was built with, every pair column (springs included), the step and sort counters.
     void saveCheckpoint(std::ostream& out) const;
     void loadCheckpoint(std::istream& in);

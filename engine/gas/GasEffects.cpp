@@ -15,6 +15,8 @@
 
 namespace cgdem::gas {
 namespace {
+constexpr double kGasSpeedBound = 340.0;   // [m/s], about the speed of sound in air
+
 
 // What the effect keeps between steps: the solver, interleaved copies for output, and run statistics.
 struct GasRun {
@@ -39,7 +41,7 @@ struct GasRun {
 
 std::vector<graph::Task> makeGasTasks(const CaseParams& params, graph::SimulationState& state) {
     const std::string configName = params.configFile.filename().string();
-    GasSettings settings = GasSettings::fromParams(*params.gas, params.gravity, configName);
+    GasSettings settings = GasSettings::fromParams(*params.gas, params.gravity, configName, params.particles.has_value());
     GasBoundary boundary = GasBoundary::fromParams(*state.mesh, params.boundaries, settings.density, configName);
     GasRun& run = state.emplace<GasRun>(state.mesh, settings, std::move(boundary));
     state.emplace<GasSolver*>(&run.solver);   // for the coupling effects (state.find<GasSolver*>())
@@ -89,9 +91,18 @@ std::vector<graph::Task> makeGasTasks(const CaseParams& params, graph::Simulatio
         ++run.steps;
         run.pressureIterations += run.last.pressureIterations;
         run.worstImbalance = std::max(run.worstImbalance, run.last.continuityGlobal);
-        if (!run.solver.state().velocity.allFinite())
+        const VectorField& u = run.solver.state().velocity;
+        if (!u.allFinite())
             throw InstabilityError(fmt::format("gas step {} at t = {:.6g} s: non-finite gas velocity (check [gas] dt against "
                                                "the cell size and velocity)", context.step, context.time));
+        // A finite blow-up: beyond the speed of sound the incompressible model does not apply, so a gas
+        // this fast has diverged (an inlet jet of a fluidized bed stays well below it).
+        Eigen::Index fastest = 0;
+        const double fastestSpeed = u.rows() > 0 ? std::sqrt(u.rowwise().squaredNorm().maxCoeff(&fastest)) : 0.0;
+        if (fastestSpeed > kGasSpeedBound)
+            throw InstabilityError(fmt::format("gas step {} at t = {:.6g} s: gas speed {:.3g} m/s in cell {} exceeds {:g} m/s "
+                                               "(check: gas velocity bound; the step diverged — reduce [gas] dt)",
+                                               context.step, context.time, fastestSpeed, fastest, kGasSpeedBound));
         run.publish();
     };
     return {std::move(step)};

@@ -178,9 +178,18 @@ void GasSolver::correctPressure(double dt, const TimeWeights& weights, GasStepRe
         state_.pressure = previousPressure + settings_.pressureRelaxation * (state_.pressure - previousPressure);
     updateFluxBoundaryPressure();
     pressureGradient_.compute(state_.pressure.data(), boundaryPressure_.data(), pressureGradientValues_, pressureHessian_);
-    parallelFor(nCells, [&](std::int64_t c) {
-        state_.velocity.row(c) = hByA.row(c) - diffusivity[c] * pressureGradientValues_.row(c);
-    });
+    if (reconstruction_) {
+        // u = R(F) / ε: the cell velocity of the conservative face fluxes (FluxReconstruction.hpp).
+        VectorField fluxVelocity;
+        reconstruction_->reconstruct(state_.flux, fluxVelocity);
+        parallelFor(nCells, [&](std::int64_t c) {
+            state_.velocity.row(c) = fluxVelocity.row(c) / state_.voidage[c];
+        });
+    } else {
+        parallelFor(nCells, [&](std::int64_t c) {
+            state_.velocity.row(c) = hByA.row(c) - diffusivity[c] * pressureGradientValues_.row(c);
+        });
+    }
     updateBoundaryConditions();
 }
 

@@ -6,7 +6,8 @@
 
 namespace cgdem::gas {
 
-GasSettings GasSettings::fromParams(const GasParams& params, const Vector3& gravity, const std::string& configName) {
+GasSettings GasSettings::fromParams(const GasParams& params, const Vector3& gravity, const std::string& configName,
+                                    bool coupled) {
     if (params.turbulence != "laminar")
         throw InputError(fmt::format("{}: gas.turbulence = \"{}\": this solver has no turbulence model yet; valid: laminar",
                                      configName, params.turbulence));
@@ -19,6 +20,9 @@ GasSettings GasSettings::fromParams(const GasParams& params, const Vector3& grav
     settings.gradient = params.gradient == "linear"      ? GradientChoice::Linear
                         : params.gradient == "quadratic" ? GradientChoice::Quadratic
                                                          : GradientChoice::Auto;
+    settings.velocityUpdate = params.velocityUpdate == "face_flux" || (params.velocityUpdate == "auto" && coupled)
+                                  ? VelocityUpdate::FaceFlux
+                                  : VelocityUpdate::CellGradient;
     settings.timeScheme = params.timeScheme == "bdf2" ? TimeScheme::Bdf2 : TimeScheme::Euler;
     settings.correctors = params.correctors;
     settings.outerCorrectors = params.outerCorrectors;

@@ -25,6 +25,10 @@ enum class PressurePreconditioner { Jacobi, BlockIncompleteCholesky };
 // face more than 5 degrees non-orthogonal), linear on orthogonal hexahedra where both are second order.
 enum class GradientChoice { Auto, Linear, Quadratic };
 
+// The pressure part of the cell velocity after each pressure solve: −(pc rA) ∇p_c from the cell gradient,
+// or reconstructed from the face flux corrections (FluxReconstruction.hpp).
+enum class VelocityUpdate { CellGradient, FaceFlux };
+
 struct GasSettings {
     double density = 1.184;           // [kg/m3]
     double viscosity = 1.855e-5;      // [Pa s]
@@ -39,13 +43,16 @@ struct GasSettings {
     double pressureRelaxation = 1.0;
     bool momentumPredictor = true;
     GradientChoice gradient = GradientChoice::Auto;
+    VelocityUpdate velocityUpdate = VelocityUpdate::CellGradient;
     SolverControl pressureSolver{1e-10, 5000};
     PressurePreconditioner pressurePreconditioner = PressurePreconditioner::BlockIncompleteCholesky;
     SolverControl momentumSolver{1e-9, 500};
 
     // From the case's [gas] section; throws InputError for choices this solver does not provide.
-    // gravity: the case's [case] gravity, shared with the DEM.
-    static GasSettings fromParams(const GasParams& params, const Vector3& gravity, const std::string& configName);
+    // gravity: the case's [case] gravity, shared with the DEM; coupled: the scene has [particles] (what
+    // velocity_update = "auto" resolves by).
+    static GasSettings fromParams(const GasParams& params, const Vector3& gravity, const std::string& configName,
+                                  bool coupled = false);
 };
 
 } // namespace cgdem::gas

@@ -53,6 +53,7 @@ GasSolver::GasSolver(std::shared_ptr<const mesh::Mesh> mesh, GasSettings setting
         if (condition.kind == BoundaryKind::PressureOutlet)
             boundaryPressure_[b] = condition.pressure - settings_.density * settings_.gravity.dot(m.faceCentres[f]);
     }
+    if (settings_.velocityUpdate == VelocityUpdate::FaceFlux) reconstruction_ = std::make_unique<FluxReconstruction>(m);
     updateFaceVoidage();
     updateBoundaryConditions();
     initialisePressure();

@@ -12,6 +12,7 @@
 
 #include "engine/gas/CellMatrix.hpp"
 #include "engine/gas/FaceDeltas.hpp"
+#include "engine/gas/FluxReconstruction.hpp"
 #include "engine/gas/GasBoundary.hpp"
 #include "engine/gas/GasSettings.hpp"
 #include "engine/gas/GasState.hpp"
@@ -99,6 +100,7 @@ private:
     VectorField velocityGradients_[3], pressureGradientValues_;
     HessianField velocityHessians_[3], pressureHessian_;
     ScalarField imbalance_;
+    std::unique_ptr<FluxReconstruction> reconstruction_;   // only with VelocityUpdate::FaceFlux
 };
 
 } // namespace cgdem::gas

@@ -44,6 +44,7 @@ struct GasParams {
     double voidage = 1.0;              // prescribed voidage of a pure-CFD run (porous zone, verification)
     std::string convection = "van_leer";  // upwind | van_leer
     std::string gradient = "auto";        // auto | linear | quadratic
+    std::string velocityUpdate = "auto";  // auto | cell_gradient | face_flux
     std::string timeScheme = "euler";     // euler | bdf2
     int correctors = 2;                // PISO pressure correctors
     int outerCorrectors = 1;           // > 1 (with relaxation < 1): SIMPLE/PIMPLE outer iterations

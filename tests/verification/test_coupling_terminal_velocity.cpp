@@ -1,11 +1,12 @@
 // A single parcel settling in a large quiescent box (VALIDATION.md §3): the coupling's drag and
-// pressure-gradient (buoyancy) force, held over each coupling step as the DEM holds it, must bring the parcel
+// pressure-gradient (buoyancy) force, integrated by the DEM as in a coupled run, must bring the parcel
 // to the Schiller–Naumann terminal velocity solved here from (ρp − ρg) V g = 3π μ d v (1 + 0.15 Re^0.687):
 // at Re ≈ 0.1, 10 and 500 within 1 %, explicit at Δt = τ_p / 20 and implicit at Δt = 10 τ_p (stable and
 // monotone at every Re: the implicit coefficient is evaluated at the new slip, ParcelDrag.hpp). Coarse-graining invariance: parcels of l = 1…5 (W = l³) settle at the particle's velocity.
 #include <gtest/gtest.h>
 
 #include "CouplingTestSupport.hpp"
+#include "engine/dem/DemSystem.hpp"
 
 using namespace cgdem;
 using namespace cgdem::coupling;
@@ -37,7 +38,8 @@ struct Settling {
     bool finite = true;
 };
 
-// Steps the parcel as the DEM would between coupling steps: the held fluid force and gravity, constant.
+// Steps the parcel through the DEM between coupling steps, one DEM sub-step per coupling step (the
+// stiffest split): drag, buoyancy and gravity as the coupling hands them to the DEM (FluidForces.hpp).
 Settling settle(double d0, double l, double dt, int steps, bool implicit) {
     CouplingSettings settings;
     settings.drag = "wen_yu";
@@ -46,22 +48,30 @@ Settling settle(double d0, double l, double dt, int steps, bool implicit) {
     settings.gasViscosity = mu;
     settings.gravity = mesh::Vec3(0, 0, -g);
     test::Rig rig(test::box(mesh::Vec3::Zero(), mesh::Vec3::Constant(0.3), {3, 3, 3}), settings);
-    dem::ParcelArrays parcels(false);
-    test::addParcel(parcels, mesh::Vec3::Constant(0.15), d0, l, rhoP);
-    rig.locate(parcels);
-    rig.coupling.mapVoidage(parcels);
+    dem::DemSettings demSettings;
+    demSettings.gravity = settings.gravity;
+    demSettings.density = rhoP;
+    demSettings.rotation = false;
+    demSettings.coarseGraining.scaleFactor = l;
+    dem::DemSystem dem(demSettings);
+    dem.insert(mesh::Vec3::Constant(0.15), mesh::Vec3::Zero(), d0);
+    dem.computeForces();
+    rig.locate(dem.parcels);
+    rig.coupling.mapVoidage(dem.parcels);
     rig.coupling.finishVoidage();
     gas::VectorField still = gas::VectorField::Zero(rig.mesh->nCells(), 3);   // u = 0, ∇p_rgh = 0
     const GasFields gas{&still, &still};
-    const mesh::Vec3 weight = parcels.mass[0] * settings.gravity;
-    std::vector<mesh::Vec3> other{weight}, fluid;
     Settling out;
     for (int k = 0; k < steps; ++k) {
-        rig.coupling.computeDrag(parcels, other, gas, dt);
-        rig.coupling.writeFluidForce(fluid);
-        parcels.velocity[0] += dt * (weight + fluid[0]) / parcels.mass[0];
-        out.finite = out.finite && parcels.velocity[0].allFinite();
-        out.speeds.push_back(parcels.velocity[0].norm());
+        rig.locate(dem.parcels);
+        rig.coupling.computeDrag(dem.parcels, {dem.nonFluidForce(0)}, gas, dt);
+        const CouplingSystem::ParcelFluidForces f = rig.coupling.parcelFluidForces();
+        dem.setFluidForces(f.pressureForce, f.coefficient, f.gasVelocity, f.predictedDrag, dem.parcels.cell, dt);
+        dem.step(dt, k);
+        // The box stands for an unbounded quiescent gas: the parcel is put back at its centre each step.
+        dem.parcels.position[0] = mesh::Vec3::Constant(0.15);
+        out.finite = out.finite && dem.parcels.velocity[0].allFinite();
+        out.speeds.push_back(dem.parcels.velocity[0].norm());
     }
     return out;
 }
@@ -107,11 +117,16 @@ TEST(CouplingTerminalVelocity, ImplicitSlipSolvesTheBackwardEulerEquation) {
 }
 
 TEST(CouplingTerminalVelocity, ExplicitDragAtTenRelaxationTimesIsWhatImplicitFixes) {
-    // The check has teeth: the explicit form at Δt = 10 τ_p oscillates with growing amplitude.
+    // The check has teeth: the explicit form at Δt = 10 τ_p oscillates with growing amplitude until the
+    // DEM's finiteness check stops the run, or ends far from v_t.
     const double d = diameterForReynolds(0.1), tau = stokesTime(d);
-    const Settling run = settle(d, 1.0, 10 * tau, 20, false);
     const double vt = schillerNaumannTerminal(d);
-    EXPECT_TRUE(!run.finite || std::abs(run.speeds.back() - vt) > vt);
+    try {
+        const Settling run = settle(d, 1.0, 10 * tau, 20, false);
+        EXPECT_TRUE(!run.finite || std::abs(run.speeds.back() - vt) > vt);
+    } catch (const std::exception& e) {
+        EXPECT_NE(std::string(e.what()).find("non-finite"), std::string::npos) << e.what();
+    }
 }
 
 TEST(CouplingTerminalVelocity, CoarseGrainingInvariance) {

@@ -1,0 +1,61 @@
+#pragma once
+// The gas's forces on the parcels of a coupled run, as the DEM integrates them over the sub-steps of one
+// gas step (PHYSICS.md §1–2, Model A). The coupling sets, once per gas step and per parcel:
+//   heldForce        the pressure-gradient force −V_p ∇p, constant over the sub-steps,
+//   dragCoefficient  K_i [kg/s] of the drag K_i (u − v), integrated implicitly in every sub-step, or 0
+//                    for a drag held constant (explicit coupling),
+//   gasVelocity      the interstitial gas velocity u at the parcel.
+// Implicit drag in every sub-step, not a force held from the coupling instant: the drag of a fine powder
+// relaxes the slip within τ_p = m/K ≪ Δt_gas, while contact forces change from sub-step to sub-step; a
+// held force that balances the contacts of one instant (the single backward-Euler step over Δt_gas)
+// drives parcels through walls once the contacts move on. Within velocity Verlet the other forces keep
+// their two half-kicks and the drag is integrated by backward Euler over the whole sub-step at its end,
+//   v_{k+1} (1 + δt K/m) = v_{k+½} + ½δt F_{k+1}/m + δt K u/m,
+// which is L-stable and monotone for any δt K/m and has the exact terminal slip F/K as its fixed point
+// (the trapezoidal rule is A-stable but oscillates once δt K/m > 2). A held drag (K = 0) keeps both
+// half-kicks.
+// The gas was charged, for this gas step, the coupling's single-step prediction of the drag (ParcelDrag.hpp)
+// at the same gas velocity u; each parcel accumulates the impulse it received beyond that prediction,
+// ∫ K (u − v) dt − Δt F_predicted, for the run's momentum bookkeeping (CouplingSystem::exchange).
+// Removed parcels hand theirs on.
+#include <cstdint>
+#include <iosfwd>
+#include <vector>
+
+#include "engine/dem/ParcelArrays.hpp"
+
+namespace cgdem::dem {
+
+struct FluidForces {
+    std::vector<Vec3> heldForce;              // [N]
+    std::vector<double> dragCoefficient;      // K_i [kg/s]
+    std::vector<Vec3> gasVelocity;            // u [m/s]
+    std::vector<Vec3> dragForce;              // drag at the parcel's current velocity [N]
+    std::vector<Vec3> unchargedImpulse;       // ∫ drag dt − Δt F_predicted since the last coupling [N s]
+    std::vector<std::int32_t> couplingCell;   // the cell the parcel exchanged momentum with, −1 = none
+    // ∫ F_other dt (contacts, walls, gravity) since the last coupling over `elapsed` seconds: the coupling
+    // predicts the drag of the next gas step with this average, not with one sub-step's contact force,
+    // which fluctuates on the contact time scale and would hand the gas the contact network's noise.
+    std::vector<Vec3> otherImpulse;           // [N s]
+    double elapsed = 0.0;                     // [s]
+    // Uncharged impulse of parcels removed since the last coupling, with their coupling cell.
+    std::vector<Vec3> removedImpulse;
+    std::vector<std::int32_t> removedCell;
+
+    bool enabled() const { return enabled_; }
+    void enable(std::size_t parcelCount);     // a coupled run: one zero entry per parcel
+    void pushParcel();
+    void compact(const std::vector<char>& keep);   // keeps impulses of the removed ones
+    void permute(const std::vector<std::size_t>& order);
+    void clearRemoved();                      // at a coupling, after the gas was charged
+
+    std::size_t memoryBytes() const;
+    std::size_t bytesPerParcel() const;
+    void saveCheckpoint(std::ostream& out) const;
+    void loadCheckpoint(std::istream& in, std::size_t parcelCount);
+
+private:
+    bool enabled_ = false;
+};
+
+} // namespace cgdem::dem
