@@ -1,0 +1,141 @@
+// Quick versions of the paper's two scenes (Jurtz et al. 2020; VALIDATION.md §4): the real
+// cases/rect_bed/case.toml and cases/psri_semicircular/case.toml, run through `cgdem run` with --set
+// overrides that shrink them to seconds (coarse mesh, larger l with the same bed mass or a shallower bed,
+// softer contacts, larger gas step, short end time). What a run must show: exit 0, no NaN, no lost or
+// exited parcel, every probes.csv value finite, and the time-averaged total pressure drop equal to the
+// bed's weight per area once it is fluidized (the momentum balance of the column).
+//
+// The expected drop between the two taps. A tap reads the pressure of the cell that contains it, i.e. at
+// the cell-layer centre z_b above the distributor and z_t below the outlet. With the gas steady and the
+// solids not accelerating on average, the static-pressure drop carries the buoyant solids between the taps
+// and the gas column:
+//     dP = W (1 - rho_g/rho_p) / A  -  (rho_p - rho_g) g (1 - eps_0) z_b  +  rho_g g (z_t - z_b),
+// W = N_parcels rho_p pi (l d0)^3 / 6 g, A the inlet area, eps_0 the time-averaged voidage of the first
+// cell layer (summary.json voidage_profile, whose bins are the mesh's layers), so the second term is the
+// bed below the lower tap (7 % of W/A with 25 mm cells). Wall friction and the window's finite length are
+// what remains; the tolerance is stated per scene.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "CgdemProcess.hpp"
+#include "io/SummaryJson.hpp"
+
+using namespace cgdem;
+using cgdem::test::runCgdem;
+
+namespace {
+
+constexpr double gravity = 9.81;
+
+struct SceneRun {
+    io::SummaryJson summary;
+    std::filesystem::path out;
+};
+
+SceneRun runScene(const std::string& caseName, const std::string& overrides) {
+    const auto out = std::filesystem::path(CGDEM_TEST_TMP) / caseName;
+    std::filesystem::remove_all(out);
+    std::string log;
+    const int code = runCgdem("run " + std::string(CGDEM_SOURCE_DIR) + "/cases/" + caseName + " --threads 1 --quiet --out " +
+                                  out.string() + " " + overrides,
+                              log);
+    EXPECT_EQ(code, 0) << log;
+    SceneRun run{io::SummaryJson::read(out / "summary.json"), out};
+    std::printf("%s", log.c_str());
+    return run;
+}
+
+// Every value of every probes.csv row is a finite number; returns the row count (header excluded).
+long finiteProbeRows(const std::filesystem::path& csv) {
+    std::ifstream in(csv);
+    std::string line;
+    std::getline(in, line);   // header
+    long rows = 0;
+    while (std::getline(in, line)) {
+        std::stringstream fields(line);
+        std::string field;
+        while (std::getline(fields, field, ',')) {
+            const double value = std::stod(field);
+            EXPECT_TRUE(std::isfinite(value)) << csv << " row " << rows + 1 << ": " << line;
+        }
+        ++rows;
+    }
+    return rows;
+}
+
+void expectStable(const SceneRun& run) {
+    const auto& s = run.summary;
+    EXPECT_FALSE(s.at("health.nan").get<bool>());
+    EXPECT_EQ(s.at("conservation.parcels_lost").get<long>(), 0);
+    EXPECT_EQ(s.at("conservation.parcels_exited").get<long>(), 0);
+    EXPECT_LT(s.at("health.max_overlap_rel").get<double>(), 0.05);   // soft but not interpenetrating
+    EXPECT_GT(finiteProbeRows(run.out / "probes.csv"), 100);
+}
+
+// The expected tap-to-tap drop above (Pa).
+double expectedDrop(const io::SummaryJson& s, double primaryDiameter, double particleDensity, double gasDensity, double inletArea) {
+    const double parcels = s.at("parcels").get<double>();
+    const double parcelDiameter = s.at("scale_factor").get<double>() * primaryDiameter;
+    const double weightPerArea = parcels * particleDensity * M_PI * std::pow(parcelDiameter, 3) / 6.0 * gravity / inletArea;
+    const auto& z = s.at("voidage_profile.z_m");
+    const auto& eps = s.at("voidage_profile.voidage");
+    const double zBottom = z.front().get<double>(), zTop = z.back().get<double>();
+    const double below = (particleDensity - gasDensity) * gravity * (1.0 - eps.front().get<double>()) * zBottom;
+    const double expected = weightPerArea * (1.0 - gasDensity / particleDensity) - below + gasDensity * gravity * (zTop - zBottom);
+    std::printf("W/A %.1f Pa, bed below the lower tap (z %.4f m) %.1f Pa, gas head %.1f Pa: expected drop %.1f Pa\n", weightPerArea,
+                zBottom, below, gasDensity * gravity * (zTop - zBottom), expected);
+    return expected;
+}
+
+} // namespace
+
+// Rectangular Geldart-D bed (Jurtz Fig. 2) at 1.2 m/s: the paper's bed mass (1 108 700 primaries) as
+// 5133 parcels of l = 6 (9.1 mm) in 25 mm cells (6 x 6 x 28), E = 1e6 Pa (DEM step 0.25 ms), gas step
+// 0.5 ms, 2 s with the statistics over 0.6-2 s (the pour is over by 0.3 s). The bed heaves with a period
+// of about 0.5 s and a drop std of 8 % of W/A, so the 1.4 s window's mean is uncertain by about 3 %; the
+// check is 4 %. ≈ 30 s on one core.
+TEST(PaperScenesQuick, RectBedPressureDropCarriesTheBed) {
+    const SceneRun run = runScene("rect_bed",
+                                  "--set mesh.size=0.025 --set coarse_graining.scale_factor=6 --set particles.youngs_modulus=1e6 "
+                                  "--set gas.dt=5e-4 --set gas.pressure_tolerance=1e-8 --set time.end=2.0 "
+                                  "--set output.statistics_from=0.6 --set output.vtk_interval=0 --set output.probe_interval=0");
+    expectStable(run);
+    const double expected = expectedDrop(run.summary, 1.52e-3, 2523.0, 1.184, 0.15 * 0.15);
+    const double drop = run.summary.at("pressure").at("bed").at("mean_pa").get<double>();
+    std::printf("rect_bed quick: bed drop %.1f Pa (std %.1f), %+.2f %% of expected; h_p %.4f m; %.1f s wall\n", drop,
+                run.summary.at("pressure").at("bed").at("std_pa").get<double>(), 100 * (drop / expected - 1),
+                run.summary.at("bed.mean_height_m").get<double>(), run.summary.at("wall_time_s").get<double>());
+    EXPECT_NEAR(drop, expected, 0.04 * expected);
+}
+
+// Semi-circular FCC bed (Jurtz Sec. 3.2) at 0.107 m/s with Gidaspow: a shallow bed of 11 300 parcels at
+// l = 150 (9.6 mm; 0.15 m of solids, ~0.3 m of bed) in 30 mm cells, E = 1e6 Pa, gas step 0.2 ms, 1 s with
+// the statistics over 0.4-1 s; the total drop (0 to the top) within 5 % of the expected.
+// DISABLED: unstable on this branch's main (bac2650): the 64 um FCC primaries have a drag response time far
+// below the gas step, and the run loses all parcels within 0.02 s (the kinetic energy reaches 5e6 J in
+// the first millisecond) at gas dt 0.2 ms and also at the paper's 50 us. The lead's fix for fine powders
+// with large gas steps is pending on main; re-enable when it lands.
+TEST(PaperScenesQuick, DISABLED_PsriTotalPressureDropCarriesTheBed) {
+    const SceneRun run = runScene("psri_semicircular",
+                                  "--set mesh.size=0.03 --set coarse_graining.scale_factor=150 --set particles.count=11300 "
+                                  "--set \"particles.fill=below 0.6\" --set particles.youngs_modulus=1e6 --set gas.dt=2e-4 "
+                                  "--set gas.pressure_tolerance=1e-8 --set time.end=1.0 --set output.statistics_from=0.4 "
+                                  "--set output.vtk_interval=0 --set output.probe_interval=0");
+    expectStable(run);
+    // The section: the larger part of the circle of radius R cut by the flat wall at distance c from
+    // its centre (cases/psri_semicircular/psri.geo).
+    const double halfWidth = 0.2858 / 2, depth = 0.1517;
+    const double radius = (depth + halfWidth * halfWidth / depth) / 2, offset = depth - radius;
+    const double area = M_PI * radius * radius - (radius * radius * std::acos(offset / radius) - offset * std::sqrt(radius * radius - offset * offset));
+    const double expected = expectedDrop(run.summary, 64e-6, 1200.0, 1.184, area);
+    const double drop = run.summary.at("pressure").at("total").at("mean_pa").get<double>();
+    std::printf("psri quick: total drop %.1f Pa, %+.2f %% of expected; in-bed %.1f Pa\n", drop, 100 * (drop / expected - 1),
+                run.summary.at("pressure").at("in_bed").at("mean_pa").get<double>());
+    EXPECT_NEAR(drop, expected, 0.05 * expected);
+}
