@@ -14,6 +14,7 @@
 #include "engine/gas/ConjugateGradient.hpp"
 #include "engine/gas/DeterministicSum.hpp"
 #include "engine/gas/GasSolver.hpp"
+#include "engine/gas/TwoLevelAggregation.hpp"
 
 namespace cgdem::gas {
 
@@ -117,7 +118,9 @@ void GasSolver::correctPressure(double dt, const TimeWeights& weights, GasStepRe
     if (!boundary_.hasPressureOutlet()) pressureEquation_.diagonal[0] *= 2.0;
 
     std::unique_ptr<Preconditioner> preconditioner;
-    if (settings_.pressurePreconditioner == PressurePreconditioner::BlockIncompleteCholesky)
+    if (settings_.pressurePreconditioner == PressurePreconditioner::TwoLevelAggregation)
+        preconditioner = std::make_unique<TwoLevelAggregation>(pressureEquation_, *pressureAggregates_);
+    else if (settings_.pressurePreconditioner == PressurePreconditioner::BlockIncompleteCholesky)
         preconditioner = std::make_unique<BlockIncompleteCholesky>(pressureEquation_);
     else
         preconditioner = std::make_unique<JacobiPreconditioner>(pressureEquation_);

@@ -18,7 +18,12 @@ enum class ConvectionScheme { Upwind, VanLeer };
 enum class TimeScheme { Euler, Bdf2 };
 // Preconditioner of the pressure CG: diagonal scaling, or block diagonal incomplete Cholesky
 // (BlockIncompleteCholesky.hpp), chosen by measurement in tests/bench/bench_gas_step.cpp.
-enum class PressurePreconditioner { Jacobi, BlockIncompleteCholesky };
+// Auto: the two-level cycle from kTwoLevelFromCells cells up, the incomplete Cholesky below (measured in
+// tests/bench/bench_gas_step.cpp on the rect_bed column: equal time per step at 73 k cells, the two-level
+// 1.8 times faster at 583 k cells with 27 instead of 357 pressure iterations per step, and 2 times slower
+// at 10 k cells, where its setup dominates).
+enum class PressurePreconditioner { Auto, Jacobi, BlockIncompleteCholesky, TwoLevelAggregation };
+constexpr long kTwoLevelFromCells = 100000;
 
 // Cell gradients (LeastSquaresGradient.hpp): the linear fit on the face neighbours, the quadratic fit on the
 // vertex neighbours, or "auto": quadratic where the mesh needs it (any cell that is not a hexahedron, or a
@@ -45,7 +50,7 @@ struct GasSettings {
     GradientChoice gradient = GradientChoice::Auto;
     VelocityUpdate velocityUpdate = VelocityUpdate::CellGradient;
     SolverControl pressureSolver{1e-10, 5000};
-    PressurePreconditioner pressurePreconditioner = PressurePreconditioner::BlockIncompleteCholesky;
+    PressurePreconditioner pressurePreconditioner = PressurePreconditioner::Auto;
     SolverControl momentumSolver{1e-9, 500};
 
     // From the case's [gas] section; throws InputError for choices this solver does not provide.

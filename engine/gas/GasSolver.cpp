@@ -30,6 +30,12 @@ GradientOrder chooseGradientOrder(const mesh::Mesh& mesh, GradientChoice choice)
 }
 } // namespace
 
+namespace {
+// Cells per aggregate of the two-level pressure preconditioner (4 × 4 × 4 on a structured mesh): measured
+// in tests/bench/bench_gas_step.cpp.
+constexpr double kCellsPerPressureAggregate = 64.0;
+} // namespace
+
 GasSolver::GasSolver(std::shared_ptr<const mesh::Mesh> mesh, GasSettings settings, GasBoundary boundary)
     : mesh_(std::move(mesh)), settings_(std::move(settings)), boundary_(std::move(boundary)),
       deltas_(FaceDeltas::fromMesh(*mesh_)), pattern_(MatrixPattern::fromMesh(*mesh_)),
@@ -54,6 +60,11 @@ GasSolver::GasSolver(std::shared_ptr<const mesh::Mesh> mesh, GasSettings setting
             boundaryPressure_[b] = condition.pressure - settings_.density * settings_.gravity.dot(m.faceCentres[f]);
     }
     if (settings_.velocityUpdate == VelocityUpdate::FaceFlux) reconstruction_ = std::make_unique<FluxReconstruction>(m);
+    if (settings_.pressurePreconditioner == PressurePreconditioner::Auto)
+        settings_.pressurePreconditioner = m.nCells() >= kTwoLevelFromCells ? PressurePreconditioner::TwoLevelAggregation
+                                                                          : PressurePreconditioner::BlockIncompleteCholesky;
+    if (settings_.pressurePreconditioner == PressurePreconditioner::TwoLevelAggregation)
+        pressureAggregates_ = std::make_unique<mesh::CellClusters>(mesh::makeCellClusters(m, mesh::ClusterCellCount{kCellsPerPressureAggregate}));
     updateFaceVoidage();
     updateBoundaryConditions();
     initialisePressure();

@@ -17,6 +17,7 @@
 #include "engine/gas/GasSettings.hpp"
 #include "engine/gas/GasState.hpp"
 #include "engine/gas/LeastSquaresGradient.hpp"
+#include "mesh/CellClusters.hpp"
 
 namespace cgdem::gas {
 
@@ -101,6 +102,7 @@ private:
     HessianField velocityHessians_[3], pressureHessian_;
     ScalarField imbalance_;
     std::unique_ptr<FluxReconstruction> reconstruction_;   // only with VelocityUpdate::FaceFlux
+    std::unique_ptr<mesh::CellClusters> pressureAggregates_;   // only with PressurePreconditioner::TwoLevelAggregation
 };
 
 } // namespace cgdem::gas

@@ -2,7 +2,7 @@
 // iterations per step on the rect_bed column (150 x 150 x 700 mm) as in-memory hexahedra at 12 and 6 mm
 // (3 mm ≈ 583 k cells with --fine), air at 0.2 m/s through the bottom, pressure outlet on top, at the
 // thread count given. Run once per thread count:
-//   build/bench/bench_gas_step --threads 1   and   --threads 2   [--fine] [--steps N] [--preconditioner jacobi|dic]
+//   build/bench/bench_gas_step --threads 1   and   --threads 2   [--fine] [--steps N] [--preconditioner auto|jacobi|dic|two_level]
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -20,7 +20,7 @@ using namespace cgdem;
 int main(int argc, char** argv) {
     int threads = 2, steps = 10;
     bool fine = false;
-    gas::PressurePreconditioner preconditioner = gas::PressurePreconditioner::BlockIncompleteCholesky;
+    gas::PressurePreconditioner preconditioner = gas::PressurePreconditioner::Auto;
     for (int i = 1; i < argc; ++i) {
         const std::string key = argv[i];
         if (key == "--threads" && i + 1 < argc) threads = std::atoi(argv[++i]);
@@ -28,9 +28,11 @@ int main(int argc, char** argv) {
         else if (key == "--fine") fine = true;
         else if (key == "--preconditioner" && i + 1 < argc) {
             const std::string name = argv[++i];
-            if (name == "jacobi") preconditioner = gas::PressurePreconditioner::Jacobi;
+            if (name == "auto") preconditioner = gas::PressurePreconditioner::Auto;
+            else if (name == "jacobi") preconditioner = gas::PressurePreconditioner::Jacobi;
             else if (name == "dic") preconditioner = gas::PressurePreconditioner::BlockIncompleteCholesky;
-            else { std::fprintf(stderr, "--preconditioner %s: unknown; valid: jacobi, dic\n", name.c_str()); return 1; }
+            else if (name == "two_level") preconditioner = gas::PressurePreconditioner::TwoLevelAggregation;
+            else { std::fprintf(stderr, "--preconditioner %s: unknown; valid: auto, jacobi, dic, two_level\n", name.c_str()); return 1; }
         }
         else { std::fprintf(stderr, "unknown option %s\n", key.c_str()); return 1; }
     }
