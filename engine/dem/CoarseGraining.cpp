@@ -1,9 +1,11 @@
 #include "engine/dem/CoarseGraining.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <fmt/format.h>
 
+#include "engine/dem/ContactModel.hpp"
 #include "mesh/InputError.hpp"
 
 namespace cgdem::dem {
@@ -83,14 +85,38 @@ double hertzContactTime(double effectiveMass, double effectiveRadius, double eff
                                (effectiveRadius * effectiveYoungs * effectiveYoungs * impactSpeed), 0.2);
 }
 
+double verletDampedStabilityLimit(double dampingRatio) {
+    return 2.0 * (std::sqrt(1.0 + dampingRatio * dampingRatio) - dampingRatio);
+}
+
+double scaledContactTimeFactor(double scaleFactor, double forceExponent, double unscaledDampingRatio) {
+    // F = l^k F0(δ/l, v) on a parcel of mass l³ m0: the tangent stiffness is l^(k-1) k0, the dashpot l^k γ0.
+    // Against the parcel-sized particle of the same material (k = 2, which keeps e): ω grows by
+    // l^((k-2)/2) and the damping ratio ζ = γ / (2 sqrt(k m)) by the same factor. Velocity Verlet of a
+    // damped oscillator is stable for ω Δt < 2 (sqrt(1 + ζ²) − ζ): the step has to shrink by both.
+    const double s = std::pow(scaleFactor, 0.5 * (forceExponent - 2.0));
+    const double zeta0 = unscaledDampingRatio;
+    return verletDampedStabilityLimit(s * zeta0) / (s * verletDampedStabilityLimit(zeta0));
+}
+
 DemTimeStep demTimeStep(const ParticleParams& particles, const CoarseGrainingRules& rules, const TimeParams& time) {
     if (!(particles.diameter > 0.0))
         throw InputError(fmt::format("particles.diameter: expected d > 0, got {}", particles.diameter));
     DemTimeStep result;
     result.basisDiameter =
         rules.timeStepBasis == TimeStepBasis::Parcel ? particles.diameter * rules.scaleFactor : particles.diameter;
-    result.rayleigh = rayleighTime(0.5 * result.basisDiameter, particles.density, particles.youngsModulus,
-                                   particles.poissonRatio);
+    result.basisRayleigh = rayleighTime(0.5 * result.basisDiameter, particles.density, particles.youngsModulus,
+                                        particles.poissonRatio);
+    // The Rayleigh criterion holds for a particle of the parcel's size and material (k = 2); under L3
+    // scaling the parcel contact is l times stiffer and sqrt(l) times more damped than that (PHYSICS.md
+    // §5), so its Rayleigh-equivalent time is shorter by scaledContactTimeFactor. Damping ratio of the
+    // unscaled law: sqrt(5/6) |β_e| for Hertz–Mindlin (LIGGGHTS), |β_e| for the linear spring–dashpot.
+    const double beta = std::abs(dampingBeta(rules.restitution));
+    const double zeta0 = particles.contact == "linear_spring_dashpot" ? beta : std::sqrt(5.0 / 6.0) * beta;
+    result.contactFactor = scaledContactTimeFactor(rules.scaleFactor, rules.forceExponent, zeta0);
+    const double parcelRayleigh = rayleighTime(0.5 * particles.diameter * rules.scaleFactor, particles.density,
+                                               particles.youngsModulus, particles.poissonRatio);
+    result.rayleigh = std::min(result.basisRayleigh, result.contactFactor * parcelRayleigh);
     if (!time.demDt) {
         result.automatic = true;
         result.dt = 0.2 * result.rayleigh;
@@ -103,9 +129,14 @@ DemTimeStep demTimeStep(const ParticleParams& particles, const CoarseGrainingRul
     if (dt > limit && !time.forceDt)
         throw InputError(fmt::format(
             "time.dem_dt: {:.4g} s exceeds the limit 0.3 Δt_R = {:.4g} s (Rayleigh time {:.4g} s of the {} "
-            "diameter {:.4g} m); use a smaller step, dem_dt = \"auto\" ({:.4g} s), or set time.force_dt = true",
+            "diameter {:.4g} m{}); use a smaller step, dem_dt = \"auto\" ({:.4g} s), or set time.force_dt = true",
             dt, limit, result.rayleigh, rules.timeStepBasis == TimeStepBasis::Parcel ? "parcel" : "particle",
-            result.basisDiameter, 0.2 * result.rayleigh));
+            result.basisDiameter,
+            result.rayleigh < result.basisRayleigh
+                ? fmt::format(", times {:.3g} for the {}-scaled contact's stiffness and damping", result.contactFactor,
+                              contactScalingName(rules.contactScaling))
+                : std::string(),
+            0.2 * result.rayleigh));
     result.dt = dt;
     return result;
 }

@@ -37,12 +37,22 @@ double rayleighTime(double radius, double density, double youngsModulus, double 
 // Hertz contact duration t_H = 2.87 (m*² / (R* Y*² v))^(1/5) [s].
 double hertzContactTime(double effectiveMass, double effectiveRadius, double effectiveYoungs, double impactSpeed);
 
+// Largest ω Δt for which velocity Verlet (damping from the half-step velocity) of a linear oscillator of
+// damping ratio ζ stays bounded: 2 (sqrt(1 + ζ²) − ζ).
+double verletDampedStabilityLimit(double dampingRatio);
+// Factor (≤ 1 for k ≥ 2) on the parcel's Rayleigh time for a contact scaled by l^k instead of l²: the
+// stiffness ratio l^(k−2) and the damping-ratio growth l^((k−2)/2) both shorten the stable step.
+double scaledContactTimeFactor(double scaleFactor, double forceExponent, double unscaledDampingRatio);
 struct DemTimeStep {
     double dt = 0.0;              // the DEM step to run [s]
-    double rayleigh = 0.0;        // Δt_R of the basis diameter [s]
+    double rayleigh = 0.0;        // governing Δt_R: min(basis, scaled-contact equivalent) [s]
+    double basisRayleigh = 0.0;   // Δt_R of the basis diameter [s]
+    double contactFactor = 1.0;   // scaledContactTimeFactor of the contact scaling
     double basisDiameter = 0.0;   // [m]
     bool automatic = false;       // dem_dt = "auto": 0.2 Δt_R
 };
+// Δt_R is the smaller of the basis diameter's Rayleigh time and the parcel's times scaledContactTimeFactor
+// (an L3 contact is stiffer and more damped than the Rayleigh criterion of the parcel assumes).
 // "auto" (time.dem_dt empty) gives 0.2 Δt_R; an explicit step above 0.3 Δt_R is refused with an
 // InputError naming time.dem_dt and the limit unless time.force_dt is set.
 DemTimeStep demTimeStep(const ParticleParams& particles, const CoarseGrainingRules& rules, const TimeParams& time);

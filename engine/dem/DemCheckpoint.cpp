@@ -13,7 +13,7 @@ namespace ck = graph::checkpoint;
 
 namespace {
 // Bumped whenever the layout below changes; io/Checkpoint's file version covers only the framing.
-constexpr std::uint32_t kDemSectionLayout = 2;
+constexpr std::uint32_t kDemSectionLayout = 3;   // 3: pair and wall overlap maxima apart
 
 // A column that is either unused (empty) or one entry per parcel / pair.
 template <class T>
@@ -65,7 +65,8 @@ void DemSystem::saveCheckpoint(std::ostream& out) const {
     ck::write<std::int64_t>(out, steps_);
     ck::write<std::int64_t>(out, rebuildsSinceSort_);
     ck::write<std::uint8_t>(out, forcesCurrent_ ? 1 : 0);
-    ck::write(out, maxOverlapRelative_);
+    ck::write(out, pairOverlapRelative_);
+    ck::write(out, wallOverlapRelative_);
     column::write(out, oldIds_);
     neighbours.saveCheckpoint(out);
     column::write(out, pairs.tangentialSpring);
@@ -97,7 +98,8 @@ void DemSystem::loadCheckpoint(std::istream& in) {
     steps_ = static_cast<long>(ck::read<std::int64_t>(in));
     rebuildsSinceSort_ = static_cast<long>(ck::read<std::int64_t>(in));
     forcesCurrent_ = ck::read<std::uint8_t>(in) != 0;
-    maxOverlapRelative_ = ck::read<double>(in);
+    pairOverlapRelative_ = ck::read<double>(in);
+    wallOverlapRelative_ = ck::read<double>(in);
     column::read(in, oldIds_);
     neighbours.loadCheckpoint(in, n);
     const std::size_t nPairs = neighbours.pairCount();

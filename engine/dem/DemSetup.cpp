@@ -8,8 +8,10 @@
 #include "engine/dem/BedVoidage.hpp"
 #include "engine/dem/DemCheckpoint.hpp"
 #include "engine/dem/Filling.hpp"
+#include "engine/dem/WallContacts.hpp"
 #include "mesh/InputError.hpp"
 #include "mesh/PointLocator.hpp"
+#include "mesh/WallSurface.hpp"
 
 namespace cgdem::dem {
 
@@ -44,13 +46,23 @@ void fillFromParams(DemSystem& dem, const CaseParams& params, const mesh::Mesh& 
         throw InputError(fmt::format("particles.fill = \"{}\": the region does not overlap the mesh", particles.fill));
 
     const mesh::PointLocator locator(mesh);
-    // The centre and 14 points of the sphere (6 axis, 8 diagonal) must lie in the mesh.
-    std::vector<Vec3> directions{Vec3::UnitX(), -Vec3::UnitX(), Vec3::UnitY(), -Vec3::UnitY(), Vec3::UnitZ(), -Vec3::UnitZ()};
-    for (int sx : {-1, 1}) for (int sy : {-1, 1}) for (int sz : {-1, 1}) directions.push_back(Vec3(sx, sy, sz).normalized());
+    // A parcel starts inside the domain and clear of its whole boundary: its centre lies in a cell and no
+    // boundary triangle comes closer than its radius. (Sampling points of the sphere is not enough: on the
+    // flat facets of a curved wall a sphere bulges through between the samples, by up to 0.18 r, and starts
+    // with a wall overlap of several % of its diameter.)
+    std::vector<std::string> patchNames;
+    for (const mesh::Patch& patch : mesh.patches) patchNames.push_back(patch.name);
+    const mesh::WallSurface boundary(mesh, patchNames);
+    std::vector<mesh::Index> nearby;
     auto inside = [&](const Vec3& centre, double radius) {
-        const mesh::Index cell = locator.locate(centre);
-        if (cell < 0) return false;
-        for (const Vec3& d : directions) if (locator.locate(centre + radius * d, cell) < 0) return false;
+        if (locator.locate(centre) < 0) return false;
+        boundary.query(centre, radius, nearby);
+        for (const mesh::Index t : nearby) {
+            const auto& tv = boundary.triangleVertices[t];
+            const ClosestPoint q = closestPointOnTriangle(centre, boundary.vertices[tv[0]], boundary.vertices[tv[1]],
+                                                          boundary.vertices[tv[2]]);
+            if ((q.point - centre).squaredNorm() < radius * radius) return false;
+        }
         return true;
     };
     fillBox(dem, box, count, particles.diameter, particles.seed, 200, inside);

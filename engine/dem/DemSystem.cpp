@@ -221,13 +221,13 @@ void DemSystem::updateNeighbours() {
     transferHistory(oldKeys, old);
 }
 
-void DemSystem::noteOverlap(double relative) { maxOverlapRelative_ = std::max(maxOverlapRelative_, relative); }
+void DemSystem::noteOverlap(double relative) { wallOverlapRelative_ = relative; }
 
 void DemSystem::computePairContacts(double dt) {
     const bool rotation = parcels.rotation;
     const bool keepNormals = rolling_ != nullptr;
     const auto& P = parcels;
-    maxOverlapRelative_ = tbb::parallel_reduce(
+    pairOverlapRelative_ = tbb::parallel_reduce(
         Range(0, neighbours.pairCount(), grain), 0.0,
         [&](const Range& r, double maxOverlap) {
             for (std::size_t p = r.begin(); p < r.end(); ++p) {
@@ -459,7 +459,7 @@ void DemSystem::finish(double dt, long step) {
         throw InstabilityError(fmt::format(
             "DEM step {} (sub-step {} of this run): parcel id {} has a non-finite position or velocity "
             "(check: nan); max overlap {:.3g} of the diameter — reduce time.dem_dt",
-            step, steps_, parcels.id[bad], maxOverlapRelative_));
+            step, steps_, parcels.id[bad], maxOverlapRelative()));
 }
 
 void DemSystem::step(double dt, long stepIndex) {

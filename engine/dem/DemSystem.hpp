@@ -6,6 +6,7 @@
 // Pair forces are written per pair and gathered per parcel in a fixed order (own pairs, then reverse
 // pairs, then walls, then body and fluid forces), so trajectories are bitwise identical for any thread
 // count. Contact history is keyed by the pair (min id, max id) and survives rebuilds and spatial sorting.
+#include <algorithm>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -119,8 +120,11 @@ public:
 
     // --- health and accounting
     DemCounters counters;
-    double maxOverlapRelative() const { return maxOverlapRelative_; }   // max δ / min(d_i, d_j) of the last pass
-    void noteOverlap(double relative);                                  // walls report theirs
+    // max δ / min(d_i, d_j) of the last pair pass and δ / d of the last wall pass. Kept apart because the
+    // two passes run as concurrent tasks (DemEffect): a shared maximum would be a data race and the pair
+    // pass, overwriting it, hid the wall overlaps.
+    double maxOverlapRelative() const { return std::max(pairOverlapRelative_, wallOverlapRelative_); }
+    void noteOverlap(double relative);                                  // the wall pass reports its maximum
     double kineticEnergy() const;      // translational + rotational [J]
     long stepsDone() const { return steps_; }
     long stepsInProcess() const { return stepsInProcess_; }   // not checkpointed: tells a restart apart
@@ -148,7 +152,7 @@ private:
     double effectiveYoungs_ = 0.0, effectiveShear_ = 0.0, wallYoungs_ = 0.0, wallShear_ = 0.0, beta_ = 0.0;
     bool forcesCurrent_ = false;
     int driftMovedFar_ = -1;   // set by drift (0/1: some parcel moved more than skin / 2), -1 = not known
-    double maxOverlapRelative_ = 0.0;
+    double pairOverlapRelative_ = 0.0, wallOverlapRelative_ = 0.0;
     long steps_ = 0;
     long stepsInProcess_ = 0;
     long rebuildsSinceSort_ = 0;

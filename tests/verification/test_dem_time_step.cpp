@@ -36,6 +36,7 @@ double rayleigh(double d, const ParticleParams& p) {
 TEST(DemTimeStep, AutoIsTwentyPercentOfRayleighOfTheBasisDiameter) {
     CoarseGrainingParams cg;
     cg.scaleFactor = 3;
+    cg.contactScaling = "l2";   // the parcels as large particles: the Rayleigh criterion applies as it is
     const ParticleParams p = glass();
     TimeParams t;
     const DemTimeStep parcel = demTimeStep(p, resolveCoarseGraining(p, cg), t);
@@ -43,6 +44,63 @@ TEST(DemTimeStep, AutoIsTwentyPercentOfRayleighOfTheBasisDiameter) {
     cg.timeStepBasis = "particle";
     const DemTimeStep particle = demTimeStep(p, resolveCoarseGraining(p, cg), t);
     EXPECT_NEAR(particle.dt, 0.2 * rayleigh(p.diameter, p), 1e-15);
+}
+
+namespace {
+// Velocity Verlet as DemSystem integrates it (half kick, drift, force from x and the half-step velocity,
+// half kick) on x'' = −x − 2 ζ x' (ω = 1): bounded after 4000 steps or not.
+bool verletStaysBounded(double h, double zeta) {
+    double x = 1.0, v = 0.0, a = -x;
+    for (int n = 0; n < 4000; ++n) {
+        v += 0.5 * h * a;
+        x += h * v;
+        a = -x - 2.0 * zeta * v;
+        v += 0.5 * h * a;
+        if (std::abs(x) + std::abs(v) > 1e6) return false;
+    }
+    return true;
+}
+} // namespace
+
+TEST(DemTimeStep, DampedVerletStabilityLimitMatchesTheIntegrator) {
+    for (double zeta : {0.0, 0.2, 1.0, 2.4, 5.0}) {
+        const double limit = verletDampedStabilityLimit(zeta);
+        EXPECT_TRUE(verletStaysBounded(0.98 * limit, zeta)) << "ζ = " << zeta;
+        EXPECT_FALSE(verletStaysBounded(1.02 * limit, zeta)) << "ζ = " << zeta;
+    }
+}
+
+// PHYSICS.md §5: an L3 parcel contact is l times stiffer and sqrt(l) times more damped than the
+// parcel-sized particle's, so the auto step is 0.2 Δt_R(parcel) / sqrt(l) · f(ζ0 sqrt(l)) / f(ζ0),
+// f(ζ) = sqrt(1 + ζ²) − ζ, ζ0 = sqrt(5/6) |β_e| (Hertz–Mindlin); L2 keeps the parcel's Δt_R.
+TEST(DemTimeStep, L3AutoStepAccountsForTheScaledStiffnessAndDamping) {
+    ParticleParams p;   // the FCC parcels of the semi-circular column at l = 150
+    p.density = 1200;
+    p.diameter = 64e-6;
+    p.youngsModulus = 1e6;
+    p.poissonRatio = 0.3;
+    p.restitution = 0.5;
+    CoarseGrainingParams cg;
+    cg.scaleFactor = 150;
+    TimeParams t;
+    const DemTimeStep l3 = demTimeStep(p, resolveCoarseGraining(p, cg), t);
+    const double logE = std::log(0.5);
+    const double zeta0 = std::sqrt(5.0 / 6.0) * std::abs(logE) / std::sqrt(logE * logE + M_PI * M_PI);
+    auto f = [](double z) { return std::sqrt(1 + z * z) - z; };
+    const double s = std::sqrt(150.0);
+    EXPECT_NEAR(l3.dt, 0.2 * rayleigh(150 * p.diameter, p) / s * f(s * zeta0) / f(zeta0), 1e-12 * l3.dt);
+    EXPECT_NEAR(l3.dt, 3.6e-6, 0.05e-6);   // was 1.8e-4 s, unstable in the scene above ~1.5e-5 s
+    cg.contactScaling = "l2";
+    EXPECT_NEAR(demTimeStep(p, resolveCoarseGraining(p, cg), t).dt, 0.2 * rayleigh(150 * p.diameter, p), 1e-15);
+    // The primary's Rayleigh time is shorter still: the particle basis keeps it.
+    cg.contactScaling = "l3";
+    cg.timeStepBasis = "particle";
+    EXPECT_NEAR(demTimeStep(p, resolveCoarseGraining(p, cg), t).dt, 0.2 * rayleigh(p.diameter, p), 1e-15);
+    // An explicit step above 0.3 of the scaled Rayleigh time is refused, naming the scaling.
+    cg.timeStepBasis = "parcel";
+    t.demDt = 2e-5;
+    EXPECT_THAT([&] { demTimeStep(p, resolveCoarseGraining(p, cg), t); },
+                ::testing::ThrowsMessage<InputError>(HasSubstr("l3-scaled contact")));
 }
 
 TEST(DemTimeStep, ExplicitStepAboveThirtyPercentIsRefusedUnlessForced) {
