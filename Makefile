@@ -9,7 +9,9 @@ FUZZ_BUILD ?= build-fuzz
 FUZZ_SECONDS ?= 60
 FUZZ_TARGETS = config msh checkpoint
 
-.PHONY: deps build demo test bench fuzz clean
+SANITIZE_BUILD ?= build-asan
+
+.PHONY: deps build demo test bench fuzz sanitize clean
 
 deps:
 	@missing=""; for p in $(DEBIAN_PACKAGES); do \
@@ -50,6 +52,14 @@ fuzz: deps
 	    -timeout=20 -rss_limit_mb=4096 \
 	    -artifact_prefix=$(FUZZ_BUILD)/ -print_final_stats=1 $(FUZZ_BUILD)/corpus/$$t tests/fuzz/corpus/$$t || exit 1; \
 	done
+
+# AddressSanitizer + UBSan build of the solver and its tests; runs the unit and stability families (the
+# verification and input families are the same code paths at longer run times).
+sanitize: deps
+	cmake -S . -B $(SANITIZE_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCGDEM_SANITIZE=ON -DCGDEM_BUILD_BENCH=OFF
+	cmake --build $(SANITIZE_BUILD) -j $(JOBS)
+	cd $(SANITIZE_BUILD) && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+	  ctest --output-on-failure -j $(JOBS) --timeout 1800 -L 'unit|stability'
 
 bench: build
 	@ls $(BUILD)/bench
