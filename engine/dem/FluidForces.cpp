@@ -1,9 +1,5 @@
 #include "engine/dem/FluidForces.hpp"
 
-#include <stdexcept>
-
-#include <fmt/format.h>
-
 #include "engine/dem/ColumnStream.hpp"
 
 namespace cgdem::dem {
@@ -22,12 +18,6 @@ void permuteColumn(std::vector<T>& column, const std::vector<std::size_t>& order
 }
 template <class T>
 std::size_t bytesOf(const std::vector<T>& v) { return v.capacity() * sizeof(T); }
-template <class T>
-void readSizedColumn(std::istream& in, std::vector<T>& values, std::size_t expected, const char* what) {
-    column::read(in, values);
-    if (values.size() != expected)
-        throw std::runtime_error(fmt::format("DEM column '{}' holds {} entries, expected {}", what, values.size(), expected));
-}
 } // namespace
 
 void FluidForces::enable(std::size_t n) {
@@ -117,16 +107,16 @@ void FluidForces::loadCheckpoint(std::istream& in, std::size_t n) {
         *this = FluidForces{};
         return;
     }
-    readSizedColumn(in, heldForce, n, "fluid.held_force");
-    readSizedColumn(in, dragCoefficient, n, "fluid.drag_coefficient");
-    readSizedColumn(in, gasVelocity, n, "fluid.gas_velocity");
-    readSizedColumn(in, dragForce, n, "fluid.drag_force");
-    readSizedColumn(in, unchargedImpulse, n, "fluid.uncharged_impulse");
-    readSizedColumn(in, couplingCell, n, "fluid.coupling_cell");
-    readSizedColumn(in, otherImpulse, n, "fluid.other_impulse");
+    column::readSized(in, heldForce, n, "fluid.held_force");
+    column::readSized(in, dragCoefficient, n, "fluid.drag_coefficient");
+    column::readSized(in, gasVelocity, n, "fluid.gas_velocity");
+    column::readSized(in, dragForce, n, "fluid.drag_force");
+    column::readSized(in, unchargedImpulse, n, "fluid.uncharged_impulse");
+    column::readSized(in, couplingCell, n, "fluid.coupling_cell");
+    column::readSized(in, otherImpulse, n, "fluid.other_impulse");
     elapsed = graph::checkpoint::read<double>(in);
     column::read(in, removedImpulse);
-    readSizedColumn(in, removedCell, removedImpulse.size(), "fluid.removed_cell");
+    column::readSized(in, removedCell, removedImpulse.size(), "fluid.removed_cell");
 }
 
 } // namespace cgdem::dem
