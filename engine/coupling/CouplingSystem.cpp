@@ -135,7 +135,7 @@ void CouplingSystem::computeDrag(const dem::ParcelArrays& parcels, const std::ve
         dragForce_[i] = out.force;
         gasSource_[i] = out.gasSource;
         parcelCoefficient_[i] = out.coefficient;
-        subStepCoefficient_[i] = settings_.implicitDrag ? out.fullCoefficient : 0.0;
+        subStepCoefficient_[i] = settings_.implicitDrag ? out.coefficient : 0.0;
         parcelGasVelocity_[i] = in.gasVelocity;
     });
 }

@@ -37,7 +37,6 @@ ParcelDragResult parcelDrag(const ParcelDragInput& in, const CoefficientOfSlip& 
     if (!implicit || in.mass <= 0.0) {
         out.slip = slip.norm();
         out.coefficient = coefficient(out.slip);
-        out.fullCoefficient = out.coefficient;
         out.force = out.coefficient * slip;
         out.gasSource = out.coefficient * in.velocity;
         return out;
@@ -46,7 +45,6 @@ ParcelDragResult parcelDrag(const ParcelDragInput& in, const CoefficientOfSlip& 
     const Vec3 undragged = slip - rate * in.otherForce;   // w*: the slip after a step without drag
     out.slip = implicitSlip(undragged.norm(), rate, coefficient);
     const double k = coefficient(out.slip), a = k * rate;
-    out.fullCoefficient = k;
     out.force = k / (1.0 + a) * slip - a / (1.0 + a) * in.otherForce;
     // The gas's linearisation about the gas velocity u^n of this prediction: −F_drag − K (u − u^n).
     out.coefficient = k;

@@ -46,7 +46,6 @@ struct ParcelDragInput {
 struct ParcelDragResult {
     Vec3 force = Vec3::Zero();           // F_drag on the parcel [N]
     double coefficient = 0.0;            // the gas's implicit coefficient K_i [kg/s]
-    double fullCoefficient = 0.0;        // K_i at the slip below, before the implicit factor [kg/s]
     Vec3 gasSource = Vec3::Zero();       // the explicit part the gas gets: K u^n − F_drag [N]
     double slip = 0.0;                   // the slip speed K_i was evaluated at [m/s]
 };
