@@ -232,9 +232,18 @@ VariantRunner childProcessRunner(const StudyOptions& options) {
 }
 
 StudyResult runStudy(const StudyOptions& options, const VariantRunner& givenRunner) {
-    const std::vector<StudyVariant> variants = studyVariants(options.axes);
+    std::vector<StudyVariant> variants = studyVariants(options.axes);
     std::size_t referenceIndex = 0;
-    if (options.reference) {
+    // A reference run is row 0, read and not run: a variant without settings or folder.
+    std::optional<SummaryJson> referenceRunSummary;
+    if (options.referenceRun) {
+        if (options.reference)
+            throw InputError("--reference and --reference-run exclude each other: give the reference variant or a finished run's folder");
+        referenceRunSummary = SummaryJson::read(*options.referenceRun / "summary.json");
+        StudyVariant run;
+        run.label = fmt::format("run {}", options.referenceRun->generic_string());
+        variants.insert(variants.begin(), run);
+    } else if (options.reference) {
         bool found = false;
         for (std::size_t k = 0; k < variants.size() && !found; ++k) {
             const bool byValue = options.axes.size() == 1 && variants[k].settings[0].second == *options.reference;
@@ -259,7 +268,13 @@ StudyResult runStudy(const StudyOptions& options, const VariantRunner& givenRunn
         std::optional<SummaryJson> summary;
     };
     std::vector<Row> rows;
-    for (std::size_t k = 0; k < variants.size(); ++k) {
+    if (referenceRunSummary) {
+        Row row;
+        if (auto wall = number(*referenceRunSummary, {"wall_time_s"})) row.outcome.wallSeconds = *wall;
+        row.summary = std::move(referenceRunSummary);
+        rows.push_back(std::move(row));
+    }
+    for (std::size_t k = rows.size(); k < variants.size(); ++k) {
         const auto dir = result.outDir / variants[k].folder;
         createOutputFolder(dir, "variant folder");
         if (!options.quiet) std::cout << fmt::format("[{}/{}] {} ...", k + 1, variants.size(), variants[k].label) << std::flush;

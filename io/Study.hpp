@@ -55,6 +55,9 @@ struct StudyOptions {
     std::vector<StudyAxis> axes;
     std::vector<std::string> overrides;   // --set applied to every variant (before the varied keys)
     std::optional<std::string> reference; // a value of the single axis, or a variant label; default: first
+    // A finished run's folder (its summary.json) as the reference instead of a variant: an expensive
+    // finest run is made once and every later study compares against it. Excludes `reference`.
+    std::optional<std::filesystem::path> referenceRun;
     std::optional<double> endTime;        // --end for every variant
     std::filesystem::path outDir;         // default out/study_<case folder name>
     int threads = 0;                      // passed as --threads when > 0
@@ -72,7 +75,8 @@ struct StudyResult {
     std::string plotMessage;   // why there is no plot
 };
 
-// Runs the study. Throws InputError for bad options (unknown reference); a failed variant is not an error.
+// Runs the study. Throws InputError for bad options (unknown reference, a reference run without a readable
+// summary.json); a failed variant is not an error.
 StudyResult runStudy(const StudyOptions& options, const VariantRunner& runner = {});
 
 } // namespace cgdem::io

@@ -93,6 +93,9 @@ int main(int argc, char** argv) {
     studyCmd->add_option("case", casePath, "case folder or .toml")->required();
     studyCmd->add_option("--vary", varies, "KEY=V1,V2,...: one axis of the study (repeatable: cartesian product)")->required();
     studyCmd->add_option("--reference", reference, "the reference variant: a value of the single axis or a variant label (default: the first)");
+    std::string referenceRun;
+    studyCmd->add_option("--reference-run", referenceRun, "a finished run's output folder (its summary.json) as the reference, instead of a variant")
+        ->check(CLI::ExistingDirectory);
     studyCmd->add_option("--end", end, "simulated end time of every variant [s]")->check(CLI::PositiveNumber);
     studyCmd->add_option("--out", out, "study folder (default out/study_<case>)");
     studyCmd->add_option("--set", overrides, "override a config key in every variant");
@@ -128,6 +131,7 @@ int main(int argc, char** argv) {
             for (const auto& v : varies) studyOptions.axes.push_back(io::parseVary(v));
             studyOptions.overrides = overrides;
             if (!reference.empty()) studyOptions.reference = reference;
+            if (!referenceRun.empty()) studyOptions.referenceRun = referenceRun;
             if (end > 0.0) studyOptions.endTime = end;
             studyOptions.outDir = out;
             const io::StudyResult result = io::runStudy(studyOptions);

@@ -133,6 +133,40 @@ TEST(Study, TableErrorsAndPlotFromTheVariantsSummaries) {
     EXPECT_TRUE(isPng(options.outDir / "study.png"));
     EXPECT_THAT([&] { options.reference = "0.003"; io::runStudy(options, runner); },
                 ::testing::ThrowsMessage<InputError>(HasSubstr("--reference '0.003': not one of the variants")));
+
+    // A finished run as the reference: row 0 is read, not run, and the variants' errors are against it
+    // (here the same errors as above, the runs being deterministic).
+    io::StudyOptions later = options;
+    later.reference.reset();
+    later.referenceRun = options.outDir / "dt-0.001";
+    later.axes = {io::parseVary("gas.dt=0.0005")};
+    later.outDir = folder / "later_study";
+    fs::remove_all(later.outDir);
+    int runs = 0;
+    const io::VariantRunner countingRunner = [&](const io::StudyVariant& variant, const fs::path& out) { ++runs; return runner(variant, out); };
+    io::runStudy(later, countingRunner);
+    EXPECT_EQ(runs, 1);
+    const auto laterRows = readStudy(later.outDir / "study.csv");
+    ASSERT_EQ(laterRows.size(), 2u);
+    EXPECT_EQ(laterRows[0].at("reference"), "yes");
+    EXPECT_EQ(laterRows[0].at("variant"), "run " + later.referenceRun->generic_string());
+    EXPECT_EQ(std::stod(laterRows[0].at("h_mean_rel")), 0.0);
+    EXPECT_EQ(laterRows[1].at("reference"), "no");
+    for (const auto& row : rows) {
+        if (row.at("variant") != "dt=0.0005") continue;
+        for (const char* column : {"h_mean_rel", "h_rms_rel", "bed_mean_rel", "voidage_l2"})
+            EXPECT_EQ(laterRows[1].at(column), row.at(column)) << column;
+    }
+    const double laterSpeedUp = ref.at("wall_time_s").get<double>() /
+        io::SummaryJson::read(later.outDir / "dt-0.0005" / "summary.json").at("wall_time_s").get<double>();
+    EXPECT_NEAR(std::stod(laterRows[1].at("speed_up")), laterSpeedUp, 1e-3 * laterSpeedUp);
+    later.reference = "0.0005";
+    EXPECT_THAT([&] { io::runStudy(later, countingRunner); },
+                ::testing::ThrowsMessage<InputError>(HasSubstr("--reference and --reference-run exclude each other")));
+    later.reference.reset();
+    later.referenceRun = folder / "no_such_run";
+    EXPECT_THAT([&] { io::runStudy(later, countingRunner); },
+                ::testing::ThrowsMessage<InputError>(HasSubstr("no_such_run/summary.json")));
 }
 
 TEST(Study, ChildProcessVariantsWithAFailedOne) {
