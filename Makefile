@@ -54,11 +54,15 @@ fuzz: deps
 	done
 
 # AddressSanitizer + UBSan build of the solver and its tests; runs the unit and stability families (the
-# verification and input families are the same code paths at longer run times).
+# verification and input families are the same code paths at longer run times). Findings abort the test.
+# tests/sanitize/*.supp silence third-party findings only (gmsh's mesher leaks, a oneTBB header's vptr
+# downcast), each with its reason; cgdem's own code is never suppressed.
 sanitize: deps
 	cmake -S . -B $(SANITIZE_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCGDEM_SANITIZE=ON -DCGDEM_BUILD_BENCH=OFF
 	cmake --build $(SANITIZE_BUILD) -j $(JOBS)
-	cd $(SANITIZE_BUILD) && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+	cd $(SANITIZE_BUILD) && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
+	  LSAN_OPTIONS=suppressions=$(CURDIR)/tests/sanitize/lsan.supp:print_suppressions=0 \
+	  UBSAN_OPTIONS=suppressions=$(CURDIR)/tests/sanitize/ubsan.supp:print_stacktrace=1:halt_on_error=1 \
 	  ctest --output-on-failure -j $(JOBS) --timeout 1800 -L 'unit|stability'
 
 bench: build
