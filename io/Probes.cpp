@@ -11,6 +11,10 @@
 
 namespace cgdem::io {
 
+namespace {
+const std::string kDemKineticEnergy = "dem.kinetic_energy_j";
+}
+
 double meanBedHeight(std::span<const double> positions, std::span<const double> diameters, double bottom_m) {
     // Sums in parcel order, serially: the same value for any thread count.
     double weighted = 0.0, volume = 0.0;
@@ -96,7 +100,10 @@ std::vector<double> ProbeSampler::sample() const {
     if (bedHeight_) values.push_back(meanBedHeight(state_.parcelPositions(), diameters, bottom_));
     if (kineticEnergy_) {
         const auto velocities = findField(state_.parcelFields, "velocity")->real();
-        if (const auto* m = findField(state_.parcelFields, "mass")) {
+        // The DEM's own total, translational and rotational (its inertia is not an output array).
+        if (const auto dem = state_.summaryValues.find(kDemKineticEnergy); dem != state_.summaryValues.end()) {
+            values.push_back(dem->second());
+        } else if (const auto* m = findField(state_.parcelFields, "mass")) {
             values.push_back(totalKineticEnergy(velocities, m->real()));
         } else {
             std::vector<double> masses(diameters.size());

@@ -95,6 +95,19 @@ DemSystem& demSystemOf(const CaseParams& params, graph::SimulationState& state) 
     fields.push_back({"mass", 1, [&dem] { return std::span<const double>(dem.parcels.mass); }, {}});
     fields.push_back({"velocity", 3, [&dem] { return flat(dem.parcels.velocity); }, {}});
     fields.push_back({"force", 3, [&dem] { return flat(dem.parcels.force); }, {}});
+    // The contacts' share (pairs and walls) of the force: without gravity and the gas's pressure force;
+    // the drag is an array of its own in coupled runs. Derived at output time, no per-parcel column.
+    auto contactForce = std::make_shared<std::vector<double>>();
+    fields.push_back({"contact_force", 3, [&dem, contactForce] {
+                          const Vec3 g = dem.settings().gravity;
+                          contactForce->resize(3 * dem.parcels.size());
+                          for (std::size_t i = 0; i < dem.parcels.size(); ++i) {
+                              Vec3 f = dem.parcels.force[i] - dem.parcels.mass[i] * g;
+                              if (dem.fluid.enabled()) f -= dem.fluid.heldForce[i];
+                              for (int d = 0; d < 3; ++d) (*contactForce)[3 * i + d] = f[d];
+                          }
+                          return std::span<const double>(*contactForce);
+                      }, {}});
     if (dem.parcels.rotation)
         fields.push_back({"angular_velocity", 3, [&dem] { return flat(dem.parcels.angularVelocity); }, {}});
     fields.push_back({"id", 1, {}, [&dem] { return std::span<const std::int64_t>(dem.parcels.id); }});

@@ -4,12 +4,15 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
+#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 #include <vtkPointData.h>
 #include <vtkPolyData.h>
@@ -143,6 +146,60 @@ TEST(RunCase, ResultsDoNotDependOnTheThreadCount) {
         return std::string(std::istreambuf_iterator<char>(in), {});
     };
     EXPECT_EQ(read(dir / "threads1" / "parcels_000001.vtp"), read(dir / "threads2" / "parcels_000001.vtp"));
+}
+
+TEST(RunCase, ProbeKineticEnergyCountsRotationAndContactForcesCarryTheSettledBed) {
+    // The tiny pour, left to settle: (1) the probes' kinetic energy is the DEM's translational plus
+    // rotational total, 1/2 m v^2 + 1/2 (2/5 m r^2) w^2 from the written arrays; (2) pair forces cancel
+    // in the sum, so the contact forces of the resting bed add up to minus its weight (the walls carry it).
+    const auto dir = writeTinyCase();
+    const auto out = dir / "settled";
+    std::filesystem::remove_all(out);
+    std::string log;
+    ASSERT_EQ(run("run " + dir.string() + " --quiet --end 0.6 --set particles.restitution=0.3 --set particles.youngs_modulus=1e7"
+                  " --set output.vtk_interval=0.1"
+                  " --set output.probe_interval=0.1 --out " + out.string(), &log), 0) << log;
+    std::ifstream csv(out / "probes.csv");
+    std::string line;
+    std::getline(csv, line);
+    ASSERT_THAT(line, HasSubstr("kinetic_energy_j"));
+    std::vector<std::string> header;
+    for (std::stringstream cells(line); std::getline(cells, line, ',');) header.push_back(line);
+    const auto column = static_cast<std::size_t>(std::find(header.begin(), header.end(), "kinetic_energy_j") - header.begin());
+    std::vector<double> probeEnergy;
+    while (std::getline(csv, line)) {
+        std::vector<double> row;
+        for (std::stringstream cells(line); std::getline(cells, line, ',');) row.push_back(std::stod(line));
+        probeEnergy.push_back(row.at(column));
+    }
+    ASSERT_EQ(probeEnergy.size(), 7u);   // t = 0, 0.1, ..., 0.6
+
+    double rotationalSeen = 0.0, weight = 0.0, contactZ = 0.0;
+    for (int frame = 1; frame <= 6; ++frame) {
+        auto reader = vtkSmartPointer<vtkXMLPolyDataReader>::New();
+        reader->SetFileName((out / fmt::format("parcels_{:06d}.vtp", frame)).c_str());
+        reader->Update();
+        vtkPointData* data = reader->GetOutput()->GetPointData();
+        vtkDataArray *v = data->GetArray("velocity"), *w = data->GetArray("angular_velocity"), *m = data->GetArray("mass"),
+                     *d = data->GetArray("diameter"), *f = data->GetArray("contact_force");
+        ASSERT_TRUE(v && w && m && d && f);
+        double translational = 0.0, rotational = 0.0;
+        weight = contactZ = 0.0;
+        for (vtkIdType i = 0; i < v->GetNumberOfTuples(); ++i) {
+            const double mass = m->GetTuple1(i), radius = d->GetTuple1(i) / 2;
+            for (int c = 0; c < 3; ++c) {
+                translational += 0.5 * mass * std::pow(v->GetComponent(i, c), 2);
+                rotational += 0.5 * 0.4 * mass * radius * radius * std::pow(w->GetComponent(i, c), 2);
+            }
+            weight += mass * 9.81;
+            contactZ += f->GetComponent(i, 2);
+        }
+        EXPECT_NEAR(probeEnergy[frame], translational + rotational, 1e-9 * probeEnergy[frame] + 1e-300) << "t = " << 0.1 * frame;
+        rotationalSeen = std::max(rotationalSeen, rotational / (translational + rotational));
+    }
+    EXPECT_GT(rotationalSeen, 1e-3) << "the pour should spin parcels up";
+    EXPECT_LT(probeEnergy.back(), 1e-3 * weight * 0.05) << "not settled: kinetic energy above 0.1 % of the bed's weight times 5 cm";
+    EXPECT_NEAR(contactZ, weight, 0.02 * weight);
 }
 
 TEST(RunCase, RealPureDemSceneHasNoGasOrCouplingNodes) {
