@@ -201,6 +201,9 @@ std::vector<SectionSchema> buildSchema() {
          key("voidage", VT::String, std::string("centroid"), oneOf({"centroid", "divided"}), "", "Voidage model."),
          key("smoothing", VT::String, std::string("none"), oneOf({"none", "cell_clusters", "diffusion"}), "",
              "Voidage smoothing."),
+         key("gas_velocity_at_parcel", VT::String, std::string("cell"), oneOf({"cell", "gradient"}), "",
+             "Gas velocity the drag sees at a parcel: its cell value, or reconstructed with the cell gradient "
+             "(clipped to the neighbour range)."),
          key("cluster_size", VT::Float, 0.0, nonNegative(), "m",
              "cell_clusters: cluster edge length; 0 = use cluster_cells.", clusters),
          key("cluster_cells", VT::Integer, 8LL, range(atLeast(1.0), atMost(std::numeric_limits<int>::max())), "", "cell_clusters: cells per cluster.", clusters),

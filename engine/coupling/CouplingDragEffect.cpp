@@ -16,6 +16,7 @@ std::vector<graph::Task> makeTasks(const CaseParams& params, graph::SimulationSt
     task.name = "coupling.drag";
     task.reads = {"coupling.voidage", "gas.velocity", "gas.pressure", "dem.cells", "dem.force"};
     if (params.coupling.dragCorrection != "none") task.reads.push_back("coupling.drag_correction");
+    if (params.coupling.gasVelocityAtParcel == "gradient") task.reads.push_back("coupling.parcel_gas_velocity");
     task.writes = {"coupling.parcel_drag"};
     task.body = [&coupling, &dem, &state, nonFluid](const graph::StepContext& context) {
         const std::size_t n = dem.parcels.size();

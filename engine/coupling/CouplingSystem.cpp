@@ -24,6 +24,9 @@ CouplingSettings CouplingSettings::fromParams(const CaseParams& params) {
     if (c.clusterSize > 0.0) s.clusterTarget = mesh::ClusterEdgeLength{c.clusterSize};
     else s.clusterTarget = mesh::ClusterCellCount{static_cast<double>(c.clusterCells)};
     s.bandwidth = c.bandwidth;
+    if (c.gasVelocityAtParcel == "cell") s.gasVelocityAtParcel = GasVelocityAtParcel::Cell;
+    else if (c.gasVelocityAtParcel == "gradient") s.gasVelocityAtParcel = GasVelocityAtParcel::Gradient;
+    else throw InputError("coupling.gas_velocity_at_parcel: unknown value '" + c.gasVelocityAtParcel + "'; valid: cell, gradient");
     if (!(c.minVoidage > 0.0 && c.minVoidage < 1.0)) throw InputError("coupling.min_voidage: expected a value in (0, 1)");
     s.minVoidage = c.minVoidage;
     if (params.gas) {
@@ -46,6 +49,7 @@ CouplingSystem::CouplingSystem(CouplingSettings settings, std::shared_ptr<const 
     }
     if (settings_.smoothing == Smoothing::CellClusters) clusters_ = mesh::makeCellClusters(*mesh_, settings_.clusterTarget);
     if (settings_.smoothing == Smoothing::Diffusion) diffusion_ = std::make_unique<DiffusionSmoothing>(*mesh_, settings_.bandwidth);
+    if (settings_.gasVelocityAtParcel == GasVelocityAtParcel::Gradient) reconstruction_ = std::make_unique<GasVelocityReconstruction>(*mesh_);
     const std::size_t n = static_cast<std::size_t>(mesh_->nCells());
     solids_.assign(n, 0.0);
     voidage_.assign(n, 1.0);
@@ -86,15 +90,29 @@ Vec3 rowOf(const gas::VectorField* field, std::int32_t cell) {
 }
 } // namespace
 
+void CouplingSystem::reconstructGasVelocity(const dem::ParcelArrays& parcels, const GasFields& gas) {
+    if (!reconstruction_) return;
+    const std::size_t n = parcels.size();
+    if (gas.velocity) reconstruction_->update(*gas.velocity);
+    else reconstruction_->update(gas::VectorField::Zero(mesh_->nCells(), 3));
+    reconstructedGasVelocity_.resize(n);
+    tbb::parallel_for(std::size_t(0), n, [&](std::size_t i) {
+        const std::int32_t c = parcels.cell[i];
+        reconstructedGasVelocity_[i] = c >= 0 ? reconstruction_->at(c, parcels.position[i]) : Vec3::Zero();
+    });
+}
+
 void CouplingSystem::correct(const dem::ParcelArrays& parcels, const GasFields& gas) {
     if (!emms_) return;
     const std::size_t n = parcels.size();
     correction_.resize(n);
     const double rho = settings_.gasDensity, mu = settings_.gasViscosity;
+    const bool reconstructed = reconstruction_ && reconstructedGasVelocity_.size() == n;
     tbb::parallel_for(std::size_t(0), n, [&](std::size_t i) {
         const std::int32_t c = parcels.cell[i];
         const double eps = c >= 0 ? voidage_[c] : 1.0;
-        const double slip = (rowOf(gas.velocity, c) - parcels.velocity[i]).norm();
+        const Vec3 u = reconstructed && c >= 0 ? reconstructedGasVelocity_[i] : rowOf(gas.velocity, c);
+        const double slip = (u - parcels.velocity[i]).norm();
         correction_[i] = emms_->correction(eps, rho * parcels.primaryDiameter[i] * slip / mu);
     });
 }
@@ -109,6 +127,7 @@ void CouplingSystem::computeDrag(const dem::ParcelArrays& parcels, const std::ve
     subStepCoefficient_.resize(n);
     parcelGasVelocity_.resize(n);
     const bool corrected = emms_ && correction_.size() == n;
+    const bool reconstructed = reconstruction_ && reconstructedGasVelocity_.size() == n;
     const Vec3 hydrostatic = settings_.gasDensity * settings_.gravity;
     tbb::parallel_for(std::size_t(0), n, [&](std::size_t i) {
         const std::int32_t c = parcels.cell[i];
@@ -124,7 +143,8 @@ void CouplingSystem::computeDrag(const dem::ParcelArrays& parcels, const std::ve
             return;
         }
         ParcelDragInput in;
-        in.gasVelocity = rowOf(gas.velocity, c);
+        const Vec3 cellVelocity = rowOf(gas.velocity, c);
+        in.gasVelocity = reconstructed ? reconstructedGasVelocity_[i] : cellVelocity;
         in.velocity = parcels.velocity[i];
         in.otherForce = (i < nonFluidForce.size() ? nonFluidForce[i] : Vec3::Zero()) + pressureForce_[i];
         in.mass = parcels.mass[i];
@@ -134,6 +154,9 @@ void CouplingSystem::computeDrag(const dem::ParcelArrays& parcels, const std::ve
             in, [&](double slip) { return parcelCoefficientAt(eps, slip, d0, l, hd); }, dt, settings_.implicitDrag);
         dragForce_[i] = out.force;
         gasSource_[i] = out.gasSource;
+        // The gas solves for its cell velocity: linearised about u_c (not the parcel's u_p), it gets
+        // −K u_c + (K u_c^n − F_drag), exactly −F_drag at u_c = u_c^n (the momentum identity).
+        if (reconstructed) gasSource_[i] += out.coefficient * (cellVelocity - in.gasVelocity);
         parcelCoefficient_[i] = out.coefficient;
         subStepCoefficient_[i] = settings_.implicitDrag ? out.coefficient : 0.0;
         parcelGasVelocity_[i] = in.gasVelocity;

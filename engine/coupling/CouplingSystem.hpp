@@ -15,6 +15,7 @@
 #include "engine/coupling/DiffusionSmoothing.hpp"
 #include "engine/coupling/DragLaw.hpp"
 #include "engine/coupling/EmmsCorrection.hpp"
+#include "engine/coupling/GasVelocityReconstruction.hpp"
 #include "engine/coupling/ParcelDrag.hpp"
 #include "engine/coupling/VoidageMapping.hpp"
 #include "engine/dem/FluidForces.hpp"
@@ -27,12 +28,16 @@
 namespace cgdem::coupling {
 
 enum class Smoothing { None, CellClusters, Diffusion };
+// The gas velocity the drag sees at a parcel: its cell's value, or reconstructed from the cell gradient
+// (GasVelocityReconstruction.hpp).
+enum class GasVelocityAtParcel { Cell, Gradient };
 
 struct CouplingSettings {
     std::string drag = "gidaspow";
     std::string dragCorrection = "none";
     VoidageModel voidage = VoidageModel::Centroid;
     Smoothing smoothing = Smoothing::None;
+    GasVelocityAtParcel gasVelocityAtParcel = GasVelocityAtParcel::Cell;
     mesh::ClusterTarget clusterTarget = mesh::ClusterCellCount{8};
     double bandwidth = 0.0;            // diffusion [m]
     double minVoidage = 0.35;
@@ -67,6 +72,10 @@ public:
     void mapVoidage(const dem::ParcelArrays& parcels);
     void smooth();            // no-op for Smoothing::None
     void finishVoidage();     // ε = 1 − S/V, clamped at ε_min
+    // --- gas velocity at the parcels (GasVelocityAtParcel::Gradient only; a no-op otherwise): reconstructs
+    // u at every located parcel's position from the current gas velocity. correct() and computeDrag() use
+    // these values when they are there for every parcel, the cell values otherwise.
+    void reconstructGasVelocity(const dem::ParcelArrays& parcels, const GasFields& gas);
     // --- forces; `nonFluidForce[i]` = F_other without the pressure-gradient force (contacts, gravity) [N]
     void correct(const dem::ParcelArrays& parcels, const GasFields& gas);   // only with a correction
     void computeDrag(const dem::ParcelArrays& parcels, const std::vector<Vec3>& nonFluidForce, const GasFields& gas,
@@ -97,6 +106,9 @@ public:
     const std::vector<double>& correctionFactor() const { return correction_; }   // H_d per parcel (or empty)
     const mesh::CellClusters* clusters() const { return clusters_ ? &*clusters_ : nullptr; }
     const EmmsCorrection* emms() const { return emms_.get(); }
+    const GasVelocityReconstruction* gasVelocityReconstruction() const { return reconstruction_.get(); }
+    // The gas velocity each parcel's drag was evaluated with in the last computeDrag [m/s].
+    const std::vector<Vec3>& parcelGasVelocity() const { return parcelGasVelocity_; }
     const DragLaw& dragLaw() const { return *drag_; }
     long long clampedCells() const { return clampedCells_; }       // last finishVoidage
     long long clampedCellsTotal() const { return clampedTotal_; }  // over the run
@@ -128,6 +140,8 @@ private:
     std::unique_ptr<EmmsCorrection> emms_;
     std::optional<mesh::CellClusters> clusters_;
     std::unique_ptr<DiffusionSmoothing> diffusion_;
+    std::unique_ptr<GasVelocityReconstruction> reconstruction_;   // only with GasVelocityAtParcel::Gradient
+    std::vector<Vec3> reconstructedGasVelocity_;                  // per parcel, from reconstructGasVelocity
     std::vector<double> solids_, voidage_, cellCoefficient_;
     std::vector<Vec3> cellSource_;
     std::vector<double> correction_, parcelCoefficient_, subStepCoefficient_;

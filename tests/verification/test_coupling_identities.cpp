@@ -1,7 +1,8 @@
 // VALIDATION.md §3 identities for every voidage and smoothing mode, on hexahedra and tetrahedra, with
 // parcels straddling cells and parcels larger than cells:
 //   voidage:  Σ (1 − ε_k) V_k = Σ V_parcel (before clamping) to 1e-10 relative;
-//   momentum: Σ drag on parcels = − Σ_k V_k (S_k − K_k u_k), the drag source the gas receives, to 1e-10.
+//   momentum: Σ drag on parcels = − Σ_k V_k (S_k − K_k u_k), the drag source the gas receives, to 1e-10,
+//             with the cell gas velocity at the parcels and with the gradient-reconstructed one.
 #include <gtest/gtest.h>
 
 #include "CouplingTestSupport.hpp"
@@ -85,14 +86,25 @@ TEST(CouplingIdentities, VoidageAndMomentumForEveryMode) {
         }
         std::vector<mesh::Vec3> other(parcels.size());
         for (std::size_t i = 0; i < parcels.size(); ++i) other[i] = parcels.mass[i] * mesh::Vec3(0.3, -0.2, -9.81);
-        for (bool implicit : {true, false}) {
+        for (bool implicit : {true, false})
+          for (auto at : {GasVelocityAtParcel::Cell, GasVelocityAtParcel::Gradient}) {
             CouplingSettings s2 = settings;
             s2.implicitDrag = implicit;
+            s2.gasVelocityAtParcel = at;
             Rig rig2(rig.mesh, s2);
             rig2.coupling.mapVoidage(parcels);
             rig2.coupling.smooth();
             rig2.coupling.finishVoidage();
+            rig2.coupling.reconstructGasVelocity(parcels, GasFields{&u, nullptr});
             rig2.coupling.computeDrag(parcels, other, GasFields{&u, nullptr}, 1e-3);
+            if (at == GasVelocityAtParcel::Gradient) {
+                // The drag saw the reconstructed velocity, not the cell value.
+                double largest = 0.0;
+                for (std::size_t i = 0; i < parcels.size(); ++i)
+                    if (parcels.cell[i] >= 0)
+                        largest = std::max(largest, (rig2.coupling.parcelGasVelocity()[i] - mesh::Vec3(u.row(parcels.cell[i]).transpose())).norm());
+                EXPECT_GT(largest, 1e-3) << nameOf(m);
+            }
             rig2.coupling.exchange(parcels.size(), parcels.cell);
             mesh::Vec3 onParcels = mesh::Vec3::Zero(), scale = mesh::Vec3::Zero();
             for (const auto& f : rig2.coupling.dragForce()) { onParcels += f; scale += f.cwiseAbs(); }
@@ -101,8 +113,9 @@ TEST(CouplingIdentities, VoidageAndMomentumForEveryMode) {
                 onGas += rig.mesh->cellVolumes[k] *
                          (rig2.coupling.exchangeSource()[k] - rig2.coupling.exchangeCoefficient()[k] * u.row(k).transpose());
             ASSERT_GT(scale.norm(), 0.0);
-            EXPECT_LT((onParcels + onGas).norm(), 1e-10 * scale.norm()) << nameOf(m) << (implicit ? " implicit" : " explicit");
-        }
+            EXPECT_LT((onParcels + onGas).norm(), 1e-10 * scale.norm())
+                << nameOf(m) << (implicit ? " implicit" : " explicit") << (at == GasVelocityAtParcel::Gradient ? " gradient" : " cell");
+          }
     }
 }
 

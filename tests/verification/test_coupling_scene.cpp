@@ -35,13 +35,16 @@ TEST(CouplingScene, NodesFollowTheConfig) {
     EXPECT_TRUE(plain.has("coupling.voidage") && plain.has("coupling.drag") && plain.has("coupling.exchange"));
     EXPECT_FALSE(plain.has("coupling.smoothing"));
     EXPECT_FALSE(plain.has("coupling.emms"));
+    EXPECT_FALSE(plain.has("coupling.gas_velocity")) << "the cell value needs no reconstruction node";
     auto full = graph::Scene::fromParams(io::loadConfig(
-        writeCase("full", "drag = \"gidaspow\"\ndrag_correction = \"zhang2010\"\nsmoothing = \"cell_clusters\"\ncluster_cells = 8\n")));
-    EXPECT_TRUE(full.has("coupling.smoothing") && full.has("coupling.emms"));
+        writeCase("full", "drag = \"gidaspow\"\ndrag_correction = \"zhang2010\"\nsmoothing = \"cell_clusters\"\ncluster_cells = 8\n"
+                          "gas_velocity_at_parcel = \"gradient\"\n")));
+    EXPECT_TRUE(full.has("coupling.smoothing") && full.has("coupling.emms") && full.has("coupling.gas_velocity"));
 }
 
 TEST(CouplingScene, ShortCoupledRunStaysFiniteAndExchangesMomentum) {
-    for (const std::string extra : {"", "voidage = \"divided\"\nsmoothing = \"diffusion\"\nbandwidth = 0.01\n"}) {
+    for (const std::string extra : {"", "voidage = \"divided\"\nsmoothing = \"diffusion\"\nbandwidth = 0.01\n",
+                                    "gas_velocity_at_parcel = \"gradient\"\ndrag_correction = \"yang2003\"\n"}) {
         const CaseParams params = io::loadConfig(writeCase("run", "drag = \"gidaspow\"\n" + extra));
         graph::Simulation sim(params, io::loadCaseMesh(params));
         sim.run(params.time.end);
