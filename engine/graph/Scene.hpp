@@ -35,6 +35,9 @@ public:
     void step(const StepContext& context);
     void setDemSubsteps(int substeps) { *demSubsteps_ = substeps; }
     int demSubsteps() const { return *demSubsteps_; }
+    // Runs the outer graph's tasks one after the other (the DEM branch, then the gas branch, ...) instead
+    // of concurrently: TaskGraph::setSequential, for benchmarks that measure what the concurrency saves.
+    void setSequential(bool sequential) { outer_.setSequential(sequential); }
 
     const TaskGraph& outer() const { return outer_; }
     const TaskGraph* dem() const { return dem_.get(); }

@@ -26,6 +26,7 @@ public:
                const EffectRegistry& registry = EffectRegistry::instance());
     const Scene& scene() const { return scene_; }
     const StepGraph& graph() const { return graph_; }
+    StepGraph& graph() { return graph_; }
     SimulationState& state() { return state_; }
     const SimulationState& state() const { return state_; }
     const TimeStepping& stepping() const { return stepping_; }

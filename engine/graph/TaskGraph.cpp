@@ -23,6 +23,21 @@ struct TaskGraph::Flow {
     std::atomic<bool> failed{false};
     std::mutex errorMutex;
     std::exception_ptr error;
+
+    // Runs one task (unless an earlier one failed), records the first exception and the wall time.
+    void execute(const Task& task, int t) {
+        if (failed.load(std::memory_order_relaxed)) return;
+        const auto begin = std::chrono::steady_clock::now();
+        try {
+            if (task.body) task.body(*context);
+        } catch (...) {
+            std::lock_guard lock(errorMutex);
+            if (!error) error = std::current_exception();
+            failed = true;
+        }
+        seconds[t] += std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
+        ++runs[t];
+    }
 };
 
 TaskGraph::TaskGraph() : flow_(std::make_unique<Flow>()) {}
@@ -89,19 +104,7 @@ TaskGraph TaskGraph::build(std::vector<Task> tasks, const std::vector<std::strin
     result.tasks_ = std::move(tasks);
     for (int t = 0; t < n; ++t) {
         flow.nodes.push_back(std::make_unique<tbb::flow::continue_node<tbb::flow::continue_msg>>(
-            flow.graph, [&flow, task = &result.tasks_[t], t](const tbb::flow::continue_msg&) {
-                if (flow.failed.load(std::memory_order_relaxed)) return;
-                const auto begin = std::chrono::steady_clock::now();
-                try {
-                    if (task->body) task->body(*flow.context);
-                } catch (...) {
-                    std::lock_guard lock(flow.errorMutex);
-                    if (!flow.error) flow.error = std::current_exception();
-                    flow.failed = true;
-                }
-                flow.seconds[t] += std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
-                ++flow.runs[t];
-            }));
+            flow.graph, [&flow, task = &result.tasks_[t], t](const tbb::flow::continue_msg&) { flow.execute(*task, t); }));
     }
     std::vector<bool> hasPredecessor(n, false);
     for (const Edge& e : result.edges_) {
@@ -117,8 +120,12 @@ void TaskGraph::run(const StepContext& context) {
     flow.context = &context;
     flow.failed = false;
     flow.error = nullptr;
-    flow.start.try_put(tbb::flow::continue_msg());
-    flow.graph.wait_for_all();
+    if (sequential_) {
+        for (int t : order_) flow.execute(tasks_[t], t);
+    } else {
+        flow.start.try_put(tbb::flow::continue_msg());
+        flow.graph.wait_for_all();
+    }
     if (flow.error) std::rethrow_exception(flow.error);
 }
 

@@ -26,6 +26,11 @@ public:
     ~TaskGraph();
 
     void run(const StepContext& context);
+    // Sequential: run() executes the tasks one after the other in order() on the calling thread instead of
+    // through the flow graph (each task may still run parallel loops inside). For measuring what the
+    // concurrency of independent branches saves (tests/bench); results are the same either way.
+    void setSequential(bool sequential) { sequential_ = sequential; }
+    bool sequential() const { return sequential_; }
 
     const std::vector<Task>& tasks() const { return tasks_; }
     const std::vector<Edge>& edges() const { return edges_; }
@@ -44,6 +49,7 @@ private:
     std::vector<Edge> edges_;
     std::vector<int> order_;
     std::unique_ptr<Flow> flow_;
+    bool sequential_ = false;
 };
 
 } // namespace cgdem::graph

@@ -83,6 +83,40 @@ TEST(TaskGraph, BranchesWithoutSharedFieldsRunConcurrently) {
     EXPECT_TRUE(overlapped.load());
 }
 
+TEST(TaskGraph, SequentialRunsTheTasksOneAfterTheOtherInOrder) {
+    // The bench-only sequential mode: the same tasks, in order(), never two at once, on the calling thread.
+    std::atomic<int> running{0};
+    std::atomic<bool> overlapped{false};
+    std::vector<std::string> log;
+    std::vector<std::thread::id> threads;
+    std::mutex m;
+    auto body = [&](std::string name) {
+        return [&, name](const StepContext&) {
+            if (++running > 1) overlapped = true;
+            std::this_thread::sleep_for(std::chrono::milliseconds(2));
+            std::lock_guard l(m);
+            log.push_back(name);
+            threads.push_back(std::this_thread::get_id());
+            --running;
+        };
+    };
+    std::vector<Task> tasks{makeTask("dem.a", {}, {"x"}, body("a")), makeTask("gas.b", {}, {"y"}, body("b")),
+                            makeTask("c.join", {"x", "y"}, {"z"}, body("join"))};
+    TaskGraph g = TaskGraph::build(std::move(tasks));
+    g.setSequential(true);
+    g.run({});
+    EXPECT_FALSE(overlapped.load());
+    EXPECT_EQ(log, (std::vector<std::string>{"a", "b", "join"}));
+    for (const auto& id : threads) EXPECT_EQ(id, std::this_thread::get_id());
+    for (long r : g.taskRuns()) EXPECT_EQ(r, 1);
+    // And back to the flow graph.
+    g.setSequential(false);
+    log.clear();
+    g.run({});
+    EXPECT_EQ(log.size(), 3u);
+    EXPECT_EQ(log.back(), "join");
+}
+
 TEST(TaskGraph, MissingProducerIsReportedByName) {
     std::vector<Task> tasks{makeTask("coupling.drag", {"voidage"}, {"drag"})};
     try {
