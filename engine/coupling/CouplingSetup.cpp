@@ -54,7 +54,9 @@ CouplingSystem& couplingSystemOf(const CaseParams& params, graph::SimulationStat
                                         [&coupling](std::istream& in) { coupling.loadCheckpoint(in); }});
     state.memory.push_back({"coupling", [&coupling] {
                                 const std::size_t cells = coupling.voidage().size(), parcels = coupling.dragForce().size();
-                                return cells * (3 * sizeof(double) + 2 * sizeof(Vec3)) + parcels * (4 * sizeof(Vec3) + 3 * sizeof(double));
+                                const GasVelocityReconstruction* reconstruction = coupling.gasVelocityReconstruction();
+                                return cells * (3 * sizeof(double) + 2 * sizeof(Vec3)) + parcels * (4 * sizeof(Vec3) + 3 * sizeof(double)) +
+                                       (reconstruction ? reconstruction->memoryBytes() + parcels * sizeof(Vec3) : 0);
                             }});
     return coupling;
 }
