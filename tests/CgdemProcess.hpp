@@ -13,9 +13,10 @@
 
 namespace cgdem::test {
 
-// Runs `cgdem <arguments>` with stderr joined to stdout into `output`; the exit code, or 128 + signal.
-inline int runCgdem(const std::string& arguments, std::string& output) {
-    const std::string command = "timeout 120 " + std::string(CGDEM_BINARY) + " " + arguments + " 2>&1";
+// Runs `cgdem <arguments>` with stderr joined to stdout into `output`; the exit code, or 128 + signal
+// (SIGTERM = 143 when it ran longer than `timeoutSeconds`: a hang, not a slow machine, should end it).
+inline int runCgdem(const std::string& arguments, std::string& output, int timeoutSeconds = 120) {
+    const std::string command = "timeout " + std::to_string(timeoutSeconds) + " " + std::string(CGDEM_BINARY) + " " + arguments + " 2>&1";
     FILE* pipe = popen(command.c_str(), "r");
     if (!pipe) return -1;
     std::array<char, 4096> buffer{};

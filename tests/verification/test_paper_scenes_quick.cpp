@@ -44,7 +44,7 @@ SceneRun runScene(const std::string& caseName, const std::string& overrides) {
     std::string log;
     const int code = runCgdem("run " + std::string(CGDEM_SOURCE_DIR) + "/cases/" + caseName + " --threads 1 --quiet --out " +
                                   out.string() + " " + overrides,
-                              log);
+                              log, 400);   // 70-100 s alone; a loaded 2-core machine doubles that
     EXPECT_EQ(code, 0) << log;
     SceneRun run{io::SummaryJson::read(out / "summary.json"), out};
     std::printf("%s", log.c_str());
