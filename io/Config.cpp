@@ -451,6 +451,8 @@ GasParams readGas(Section& section) {
     gas.viscosity = section.take<double>("viscosity");
     gas.dt = section.take<double>("dt");
     gas.turbulence = section.take<std::string>("turbulence");
+    gas.turbulenceIntensity = section.take<double>("turbulence_intensity");
+    gas.turbulenceLengthScale = section.take<double>("turbulence_length_scale");
     gas.momentumModel = section.take<std::string>("momentum_model");
     gas.voidage = section.take<double>("voidage");
     gas.convection = section.take<std::string>("convection");
@@ -684,6 +686,7 @@ Values boundaryValues(const BoundaryParams& boundary) {
 
 Values gasValues(const GasParams& gas) {
     return {{"density", gas.density}, {"viscosity", gas.viscosity}, {"dt", gas.dt}, {"turbulence", gas.turbulence},
+            {"turbulence_intensity", gas.turbulenceIntensity}, {"turbulence_length_scale", gas.turbulenceLengthScale},
             {"momentum_model", gas.momentumModel}, {"voidage", gas.voidage},
             {"convection", gas.convection}, {"gradient", gas.gradient},
             {"velocity_update", gas.velocityUpdate}, {"time_scheme", gas.timeScheme}, {"correctors", static_cast<long long>(gas.correctors)},

@@ -7,6 +7,7 @@
 //   pressure_outlet  fixed static pressure; zero-gradient velocity on outflow, on backflow only the
 //                    normal component enters (no tangential momentum is drawn in)
 //   wall             no slip; slip_wall: zero normal velocity, zero tangential stress
+#include <array>
 #include <functional>
 #include <string>
 #include <vector>
@@ -28,6 +29,9 @@ struct PatchCondition {
     // Optional interstitial inlet velocity as a function of the face centre (verification and profiles);
     // overrides the uniform value of a velocity_inlet.
     std::function<Vec3(const Vec3&)> velocityProfile;
+    // Optional inlet k [m2/s2] and dissipation rate [m2/s3] of the k–epsilon model as a function of the face
+    // centre (verification: a recycled developed profile); overrides the intensity and length scale.
+    std::function<std::array<double, 2>(const Vec3&)> turbulenceProfile;
 };
 
 struct GasBoundary {

@@ -1,7 +1,10 @@
 // The gas effect of a scene with [gas]: one task in the Advance phase (concurrent with the DEM branch)
 // that takes one PISO step of the GasSolver. In a pure-CFD scene the voidage is the prescribed
 // [gas] voidage and the exchange fields stay zero; with [particles] the coupling effects provide them
-// (written into GasState before the step, read here as previous-step values).
+// (written into GasState before the step, read here as previous-step values). A scene that asks for a
+// turbulence model gets a second task, gas.turbulence_step, after the PISO step (segregated k and e, whose
+// turbulent viscosity the next PISO step reads), its output arrays and its checkpoint section; a laminar
+// scene has none of them.
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -25,6 +28,8 @@ struct GasRun {
     GasSolver solver;
     std::vector<double> velocityOut, pressureOut;
     GasStepReport last;
+    TurbulenceStepReport lastTurbulence;
+    long turbulenceClipped = 0;   // cells where a floor of k or e acted, summed over steps
     double worstImbalance = 0.0;
     long pressureIterations = 0, steps = 0;
 
@@ -86,6 +91,46 @@ std::vector<graph::Task> makeGasTasks(const CaseParams& params, graph::Simulatio
     step.name = "gas.piso_step";
     step.writes = {"gas.velocity", "gas.pressure", "gas.flux"};
     if (coupled) step.readsPrevious = {"coupling.voidage", "coupling.exchange_coefficient", "coupling.exchange_source"};
+    std::vector<graph::Task> tasks;
+    if (run.solver.turbulence()) {
+        const TurbulenceFields& turbulence = run.solver.turbulence()->fields();
+        state.cellFields.push_back({"k", 1, [&turbulence, nCells] { return std::span<const double>(turbulence.k.data(), nCells); }, {}});
+        state.cellFields.push_back({"dissipation", 1,
+                                    [&turbulence, nCells] { return std::span<const double>(turbulence.dissipation.data(), nCells); }, {}});
+        state.cellFields.push_back({"turbulent_viscosity", 1, [&turbulence, nCells] {
+                                        return std::span<const double>(turbulence.turbulentViscosity.data(), nCells);
+                                    }, {}});
+        state.summaryCounts["gas.turbulence_clipped_cells"] = [&run] { return static_cast<long long>(run.turbulenceClipped); };
+        state.summaryValues["gas.max_turbulent_viscosity_ratio"] = [&run] {
+            return run.solver.turbulence()->fields().turbulentViscosity.maxCoeff() / run.solver.settings().viscosity;
+        };
+        state.checkpointSections.push_back({"gas.turbulence",
+                                            [&run](std::ostream& out) {
+                                                run.solver.turbulence()->saveCheckpoint(out);
+                                                graph::checkpoint::write<std::int64_t>(out, run.turbulenceClipped);
+                                            },
+                                            [&run](std::istream& in) {
+                                                run.solver.turbulence()->loadCheckpoint(in);
+                                                run.turbulenceClipped = static_cast<long>(graph::checkpoint::read<std::int64_t>(in));
+                                            }});
+        // The PISO step reads the turbulent viscosity of the previous turbulence step.
+        step.readsPrevious.push_back("gas.turbulence");
+        graph::Task turbulenceStep;
+        turbulenceStep.name = "gas.turbulence_step";
+        turbulenceStep.reads = {"gas.velocity", "gas.flux"};
+        turbulenceStep.writes = {"gas.turbulence"};
+        // It reads the voidage of the step just taken, before the coupling overwrites it.
+        if (coupled) turbulenceStep.readsPrevious = {"coupling.voidage"};
+        turbulenceStep.body = [&run](const graph::StepContext& context) {
+            run.lastTurbulence = run.solver.advanceTurbulence(context.dt);
+            run.turbulenceClipped += run.lastTurbulence.clippedK + run.lastTurbulence.clippedDissipation;
+            const TurbulenceFields& fields = run.solver.turbulence()->fields();
+            if (!fields.k.allFinite() || !fields.dissipation.allFinite())
+                throw InstabilityError(fmt::format("gas step {} at t = {:.6g} s: non-finite k or dissipation (check [gas] dt "
+                                                   "against the cell size and velocity)", context.step, context.time));
+        };
+        tasks.push_back(std::move(turbulenceStep));
+    }
     step.body = [&run](const graph::StepContext& context) {
         run.last = run.solver.advance(context.dt);
         ++run.steps;
@@ -105,7 +150,8 @@ std::vector<graph::Task> makeGasTasks(const CaseParams& params, graph::Simulatio
                                                context.step, context.time, fastestSpeed, fastest, kGasSpeedBound));
         run.publish();
     };
-    return {std::move(step)};
+    tasks.insert(tasks.begin(), std::move(step));
+    return tasks;
 }
 
 CGDEM_REGISTER_EFFECT(graph::Effect{

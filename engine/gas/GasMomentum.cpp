@@ -1,8 +1,10 @@
 // Momentum equation of the gas (Model A, PHYSICS.md §1), one matrix shared by the three components:
 //   rho (c0 eps u - c1 eps^n u^n + c2 eps^{n-1} u^{n-1}) V / dt + sum_f rho F_f u_f
-//     - sum_f eps_f mu (grad u)_f . S_f + K V u = S V [- (1 - eps) rho g V, Model B] - pc V grad p_rgh
+//     - sum_f eps_f mu_f (grad u)_f . S_f + K V u = S V [- (1 - eps) rho g V, Model B] - pc V grad p_rgh
 // Convection is implicit upwind plus the deferred limited correction; diffusion implicit on the
 // orthogonal part plus the deferred non-orthogonal part; the pressure gradient is added at solve time.
+// mu_f is the gas viscosity, or with a turbulence model mu + mu_t on each face and the wall-function
+// viscosity on walls (RealizableKEpsilon.hpp).
 #include <algorithm>
 #include <cmath>
 
@@ -25,7 +27,8 @@ void GasSolver::computeVelocityGradients() {
 
 void GasSolver::assembleMomentum(double dt, const TimeWeights& weights) {
     const mesh::Mesh& m = *mesh_;
-    const double rho = settings_.density, mu = settings_.viscosity;
+    const double rho = settings_.density, viscosity = settings_.viscosity;
+    const double* faceViscosity = turbulence_ ? turbulence_->fields().faceViscosity.data() : nullptr;
     computeVelocityGradients();
     const mesh::Index nInternal = m.nInternalFaces;
     std::vector<double> ownerRow(nInternal), neighbourRow(nInternal);
@@ -33,6 +36,7 @@ void GasSolver::assembleMomentum(double dt, const TimeWeights& weights) {
     const VectorField& u = state_.velocity;
     parallelFor(nInternal, [&](std::int64_t f) {
         const mesh::Index owner = m.owner[f], neighbour = m.neighbour[f];
+        const double mu = faceViscosity ? faceViscosity[f] : viscosity;
         const double massFlux = rho * state_.flux[f];
         const double diffusion = state_.faceVoidage[f] * mu * deltas_.orthogonal[f];
         ownerRow[f] = -diffusion - std::max(-massFlux, 0.0);
@@ -81,6 +85,7 @@ void GasSolver::assembleMomentum(double dt, const TimeWeights& weights) {
                 else source -= massFlux * boundaryValue;
                 continue;
             }
+            const double mu = faceViscosity ? faceViscosity[f] : viscosity;
             const double diffusion = state_.faceVoidage[f] * mu * deltas_.orthogonal[f];
             diagonal += diffusion;
             source += (diffusion - massFlux) * boundaryValue;

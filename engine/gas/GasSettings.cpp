@@ -8,10 +8,13 @@ namespace cgdem::gas {
 
 GasSettings GasSettings::fromParams(const GasParams& params, const Vector3& gravity, const std::string& configName,
                                     bool coupled) {
-    if (params.turbulence != "laminar")
-        throw InputError(fmt::format("{}: gas.turbulence = \"{}\": this solver has no turbulence model yet; valid: laminar",
-                                     configName, params.turbulence));
     GasSettings settings;
+    if (params.turbulence == "realizable_k_epsilon") settings.turbulence = TurbulenceModel::RealizableKEpsilon;
+    else if (params.turbulence != "laminar")
+        throw InputError(fmt::format("{}: gas.turbulence = \"{}\": unknown turbulence model; valid: laminar, realizable_k_epsilon",
+                                     configName, params.turbulence));
+    settings.turbulenceIntensity = params.turbulenceIntensity;
+    settings.turbulenceLengthScale = params.turbulenceLengthScale;
     settings.density = params.density;
     settings.viscosity = params.viscosity;
     settings.gravity = Vec3(gravity[0], gravity[1], gravity[2]);

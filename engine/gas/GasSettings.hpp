@@ -34,6 +34,10 @@ enum class GradientChoice { Auto, Linear, Quadratic };
 // or reconstructed from the face flux corrections (FluxReconstruction.hpp).
 enum class VelocityUpdate { CellGradient, FaceFlux };
 
+// Turbulence: none (no turbulence fields, nodes or arrays), or the realizable k–epsilon model
+// (RealizableKEpsilon.hpp) with standard wall functions.
+enum class TurbulenceModel { Laminar, RealizableKEpsilon };
+
 struct GasSettings {
     double density = 1.184;           // [kg/m3]
     double viscosity = 1.855e-5;      // [Pa s]
@@ -52,6 +56,9 @@ struct GasSettings {
     SolverControl pressureSolver{1e-10, 5000};
     PressurePreconditioner pressurePreconditioner = PressurePreconditioner::Auto;
     SolverControl momentumSolver{1e-9, 500};
+    TurbulenceModel turbulence = TurbulenceModel::Laminar;
+    double turbulenceIntensity = 0.05;     // inlet u' / |u|
+    double turbulenceLengthScale = 0.01;   // inlet length scale [m]
 
     // From the case's [gas] section; throws InputError for choices this solver does not provide.
     // gravity: the case's [case] gravity, shared with the DEM; coupled: the scene has [particles] (what

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "engine/gas/DeterministicSum.hpp"
 
@@ -68,6 +69,16 @@ GasSolver::GasSolver(std::shared_ptr<const mesh::Mesh> mesh, GasSettings setting
     updateFaceVoidage();
     updateBoundaryConditions();
     initialisePressure();
+    if (settings_.turbulence == TurbulenceModel::RealizableKEpsilon) {
+        turbulence_ = std::make_unique<RealizableKEpsilon>(m, pattern_, settings_, boundary_);
+        turbulence_->initialise(deltas_, state_);
+    }
+}
+
+TurbulenceStepReport GasSolver::advanceTurbulence(double dt) {
+    if (!turbulence_) throw std::logic_error("GasSolver::advanceTurbulence: the gas is laminar");
+    computeVelocityGradients();
+    return turbulence_->advance(dt, deltas_, state_, velocityGradients_);
 }
 
 void GasSolver::initialisePressure() {
@@ -242,7 +253,7 @@ std::size_t GasSolver::memoryBytes() const {
     const std::size_t cells = static_cast<std::size_t>(mesh_->nCells());
     return state_.memoryBytes() + deltas_.memoryBytes() + pattern_->memoryBytes() + velocityGradient_.memoryBytes() +
            pressureGradient_.memoryBytes() + voidageGradient_.memoryBytes() + momentum_.memoryBytes() +
-           pressureEquation_.memoryBytes() + sizeof(double) * (cells * (3 + 1 + 9 + 3 + (gradientOrder_ == GradientOrder::Quadratic ? 24 : 0)) + boundaryPressure_.size());
+           pressureEquation_.memoryBytes() + (turbulence_ ? turbulence_->memoryBytes() : 0) + sizeof(double) * (cells * (3 + 1 + 9 + 3 + (gradientOrder_ == GradientOrder::Quadratic ? 24 : 0)) + boundaryPressure_.size());
 }
 
 } // namespace cgdem::gas

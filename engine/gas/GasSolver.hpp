@@ -17,6 +17,7 @@
 #include "engine/gas/GasSettings.hpp"
 #include "engine/gas/GasState.hpp"
 #include "engine/gas/LeastSquaresGradient.hpp"
+#include "engine/gas/RealizableKEpsilon.hpp"
 #include "mesh/CellClusters.hpp"
 
 namespace cgdem::gas {
@@ -55,6 +56,13 @@ public:
     void initialisePressure();
 
     GasStepReport advance(double dt);
+    // The turbulence model's step after advance(dt) (segregated: k and e from the end-of-step velocity;
+    // mu_t enters the next momentum equation). Only with a turbulence model (throws std::logic_error
+    // otherwise).
+    TurbulenceStepReport advanceTurbulence(double dt);
+    // nullptr for a laminar gas: then no turbulence field exists.
+    const RealizableKEpsilon* turbulence() const { return turbulence_.get(); }
+    RealizableKEpsilon* turbulence() { return turbulence_.get(); }
 
     // p = p_rgh + rho g . x at the cell centres [Pa].
     ScalarField staticPressure() const;
@@ -103,6 +111,7 @@ private:
     ScalarField imbalance_;
     std::unique_ptr<FluxReconstruction> reconstruction_;   // only with VelocityUpdate::FaceFlux
     std::unique_ptr<mesh::CellClusters> pressureAggregates_;   // only with PressurePreconditioner::TwoLevelAggregation
+    std::unique_ptr<RealizableKEpsilon> turbulence_;           // only with a turbulence model
 };
 
 } // namespace cgdem::gas

@@ -39,7 +39,9 @@ struct GasParams {
     double density = 1.184;         // [kg/m3]
     double viscosity = 1.855e-5;    // dynamic [Pa s]
     double dt = 5e-5;               // gas time step [s]
-    std::string turbulence = "laminar";
+    std::string turbulence = "laminar";  // laminar | realizable_k_epsilon
+    double turbulenceIntensity = 0.05;   // inlet u' / |u| of the k–epsilon model
+    double turbulenceLengthScale = 0.01; // inlet turbulence length scale l [m]
     std::string momentumModel = "A";  // volume-averaging form, PHYSICS.md §1 (A | B)
     double voidage = 1.0;              // prescribed voidage of a pure-CFD run (porous zone, verification)
     std::string convection = "van_leer";  // upwind | van_leer
