@@ -124,7 +124,7 @@ std::vector<SectionSchema> buildSchema() {
          key("viscosity", VT::Float, 1.855e-5, positive(), "Pa s", "Dynamic viscosity."),
          key("dt", VT::Float, 5e-5, positive(), "s", "Gas time step."),
          key("turbulence", VT::String, std::string("laminar"), oneOf({"laminar", "realizable_k_epsilon"}), "",
-             "Turbulence model: laminar (no turbulence fields), or the realizable k-epsilon model of Shih et al. (1995) in volume-averaged form with standard wall functions (Launder and Spalding 1974) on walls; first wall-adjacent cells should lie at 30 < y+ < 200."),
+             "Turbulence model: laminar (no turbulence fields), or the realizable k-epsilon model of Shih et al. (1995) in volume-averaged form with standard wall functions (Launder and Spalding 1974) on walls: wall-adjacent cell centres best at 30 < y+ < 200 (below y+ = 11.225 the wall shear is laminar). Adds the k, dissipation and turbulent_viscosity fields."),
          key("turbulence_intensity", VT::Float, 0.05, range(above(0.0), atMost(1.0)), "-",
              "realizable_k_epsilon: turbulence intensity I = u'/|u| at inlets (and outlet backflow): k = 1.5 (I |u|)^2.",
              when("turbulence", {"realizable_k_epsilon"})),

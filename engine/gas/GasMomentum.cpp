@@ -4,7 +4,11 @@
 // Convection is implicit upwind plus the deferred limited correction; diffusion implicit on the
 // orthogonal part plus the deferred non-orthogonal part; the pressure gradient is added at solve time.
 // mu_f is the gas viscosity, or with a turbulence model mu + mu_t on each face and the wall-function
-// viscosity on walls (RealizableKEpsilon.hpp).
+// viscosity on walls (RealizableKEpsilon.hpp). The deferred non-orthogonal part carries the molecular
+// viscosity only: with mu_t two or three orders above mu, the explicit correction of a tetrahedral mesh
+// at a diffusion number mu_t dt / (rho h^2) >> 1 diverges within a few steps (measured on the stretched
+// tetrahedra of tests/stability/test_gas_turbulence_bounded.cpp), so the turbulent stress is implicit and
+// orthogonal only, first order on non-orthogonal faces.
 #include <algorithm>
 #include <cmath>
 
@@ -51,7 +55,7 @@ void GasSolver::assembleMomentum(double dt, const TimeWeights& weights) {
             const double increment = limitedIncrement(settings_.convection, u(upwind, i), u(downwind, i),
                                                       gradUpwind.dot(d), linearShare);
             faceExplicit(f, i) = massFlux * increment -
-                                 state_.faceVoidage[f] * mu *
+                                 state_.faceVoidage[f] * viscosity *
                                      velocityGradient_.faceCorrection(static_cast<mesh::Index>(f), velocityGradients_[i], velocityHessians_[i]);
         }
     });
@@ -90,7 +94,7 @@ void GasSolver::assembleMomentum(double dt, const TimeWeights& weights) {
             diagonal += diffusion;
             source += (diffusion - massFlux) * boundaryValue;
             for (int i = 0; i < 3; ++i)
-                source[i] += state_.faceVoidage[f] * mu * velocityGradient_.faceCorrection(f, velocityGradients_[i], velocityHessians_[i]);
+                source[i] += state_.faceVoidage[f] * viscosity * velocityGradient_.faceCorrection(f, velocityGradients_[i], velocityHessians_[i]);
         }
         if (alpha < 1.0) {
             source += (1.0 - alpha) / alpha * diagonal * u.row(c).transpose();

@@ -210,7 +210,12 @@ TurbulenceStepReport RealizableKEpsilon::advance(double dt, const FaceDeltas& de
     ScalarField strain(nCells), production(nCells);
     parallelFor(nCells, [&](std::int64_t c) {
         strain[c] = realizable::strainRate(gradientOf(gradients, c));
-        production[c] = fields_.turbulentViscosity[c] * strain[c] * strain[c];
+        // The production limiter of Menter (1994, AIAA J. 32:1598), G_k <= 10 rho e, as Fluent offers it for
+        // its k–epsilon models: an impulsive start or a stagnation point (strain without turbulence in
+        // equilibrium with it) would otherwise multiply k several times per step through the explicit
+        // production; an equilibrium shear layer has G_k = rho e and is untouched.
+        production[c] = std::min(fields_.turbulentViscosity[c] * strain[c] * strain[c],
+                                 kProductionLimit * rho * fields_.dissipation[c]);
     });
     // Wall-adjacent cells: the wall function's production and dissipation, averaged over the cell's walls.
     std::vector<double> wallDissipation(wallCells_.size());

@@ -15,13 +15,14 @@
 // Discretisation, chosen so that k and e stay positive on any mesh: implicit Euler in time on the
 // convective form (the conservative form minus the field times the discrete continuity equation, the
 // bounded form of OpenFOAM's "bounded Gauss"), first-order upwind convection, orthogonal-part diffusion
-// only (no deferred non-orthogonal correction, which could make the matrix lose its M-matrix property on
-// tetrahedra), productions explicit and sinks implicit. Every off-diagonal is then <= 0 and the diagonal
-// dominates, so the solution of a positive right-hand side is positive; k and e are floored anyway, and
-// the cells where a floor acted are counted. Wall-adjacent cells take standard wall functions
-// (WallFunctions.hpp): fixed e, the wall-function production of k, and the wall viscosity mu_w on the wall
-// faces of the momentum equation. Inlets take k = 3/2 (I |u_b|)^2 and e = Cmu^(3/4) k^(3/2) / l from the
-// turbulence intensity I and length scale l; outlets are zero-gradient (backflow takes the inlet formula).
+// only (a deferred non-orthogonal correction is an explicit source of either sign on tetrahedra),
+// productions explicit (G_k limited to 10 rho e, Menter 1994) and sinks implicit. Every off-diagonal is
+// then <= 0 and the diagonal dominates, so the solution of a positive right-hand side is positive; k and
+// e are floored anyway, and the cells where a floor acted are counted. Wall-adjacent cells take standard
+// wall functions (WallFunctions.hpp): fixed e, the wall-function production of k, the equilibrium
+// Cmu = 0.09 in mu_t, and the wall viscosity mu_w on the wall faces of the momentum equation. Inlets take
+// k = 3/2 (I |u_b|)^2 and e = Cmu^(3/4) k^(3/2) / l from the turbulence intensity I and length scale l;
+// outlets are zero-gradient (backflow takes the inlet formula).
 #include <iosfwd>
 #include <memory>
 #include <vector>
@@ -72,6 +73,7 @@ public:
     // Upper bound of mu_t / mu: a guard against a transient blow-up of k / e on a bad cell (the developed
     // channel at Re = 1e5 reaches a few hundred).
     static constexpr double kMaxViscosityRatio = 1e5;
+    static constexpr double kProductionLimit = 10.0;   // G_k <= 10 rho e (Menter 1994)
 
     RealizableKEpsilon(const mesh::Mesh& mesh, std::shared_ptr<const MatrixPattern> pattern, const GasSettings& settings,
                        const GasBoundary& boundary);
