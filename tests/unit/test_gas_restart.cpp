@@ -60,7 +60,7 @@ TEST(GasRestart, TurbulentDuctContinuesBitwiseIdentically) {
     const fs::path whole = kTmp / "turbulent_whole", split = kTmp / "turbulent_split";
     fs::remove_all(whole);
     fs::remove_all(split);
-    // 1 m/s in the 20 mm duct: Re = 1300, inlet intensity 10 %: mu_t of the order of mu.
+    // 1 m/s in the 20 mm duct: Re = 1300; inlet intensity 10 % and l = 1.4 mm give mu_t = 6 mu at the inlet.
     const std::string common = std::string(CGDEM_SOURCE_DIR) + "/cases/duct --threads 2 --set mesh.size=0.004 "
                                "--set output.vtk_interval=0.002 --set gas.dt=0.001 --set boundary.inlet.normal_velocity=1.0 "
                                "--set gas.turbulence=realizable_k_epsilon --set gas.turbulence_intensity=0.1 "
