@@ -3,6 +3,9 @@
 // reported), and F_ij = −F_ji of the contact law.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <vector>
+
 #include <cmath>
 #include <cstdio>
 
@@ -55,6 +58,28 @@ TEST(DemPairCollision, RestitutionAndMomentumBothModels) {
             const Collision c = collide(demtest::baseSettings(model, e), 2e-3, 1.0);
             EXPECT_NEAR(c.restitution, e, 0.005 * e) << model << " e = " << e;
             EXPECT_LT(c.momentumError, 1e-12) << model << " e = " << e;
+        }
+}
+
+TEST(DemPairCollision, RestitutionDoesNotDependOnTheYoungsModulus) {
+    // The paper scenes soften the glass to 1e6 or 1e7 Pa for a practical DEM step; the damping follows
+    // from e for any stiffness, so the rebound must not change with E: e itself at l = 1, and at l = 3
+    // the L3 contact's own effective restitution (0.949 for e = 0.97, see the L2/L3 test below), the same
+    // for every E.
+    for (const char* model : {"hertz_mindlin", "linear_spring_dashpot"})
+        for (double l : {1.0, 3.0}) {
+            std::vector<double> rebound;
+            for (double youngs : {1e6, 1e7, 6e10}) {
+                DemSettings settings = demtest::baseSettings(model, 0.97);
+                settings.youngsModulus = youngs;
+                settings.coarseGraining.scaleFactor = l;
+                rebound.push_back(collide(settings, 1.52e-3, 1.0).restitution);
+            }
+            const auto [low, high] = std::minmax_element(rebound.begin(), rebound.end());
+            EXPECT_LT(*high - *low, 1e-3) << model << " l = " << l;
+            if (l == 1.0) {
+                EXPECT_NEAR(*low, 0.97, 0.005 * 0.97) << model;
+            }
         }
 }
 
