@@ -6,6 +6,9 @@
 
 #include <algorithm>
 #include <array>
+#include <chrono>
+#include <csignal>
+#include <thread>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -14,6 +17,8 @@
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
+#include <spawn.h>
+#include <sys/wait.h>
 #include <vtkPointData.h>
 #include <vtkPolyData.h>
 #include <vtkSmartPointer.h>
@@ -23,6 +28,8 @@
 #include "engine/graph/Simulation.hpp"
 #include "io/CaseMesh.hpp"
 #include "io/Config.hpp"
+
+extern char** environ;
 
 using namespace cgdem;
 using ::testing::HasSubstr;
@@ -200,6 +207,51 @@ TEST(RunCase, ProbeKineticEnergyCountsRotationAndContactForcesCarryTheSettledBed
     EXPECT_GT(rotationalSeen, 1e-3) << "the pour should spin parcels up";
     EXPECT_LT(probeEnergy.back(), 1e-3 * weight * 0.05) << "not settled: kinetic energy above 0.1 % of the bed's weight times 5 cm";
     EXPECT_NEAR(contactZ, weight, 0.02 * weight);
+}
+
+TEST(RunCase, SigintStopsTheRealBinaryWithALoadableCheckpoint) {
+    // What a user's Ctrl-C does to `cgdem run`: a clean stop (exit 130), the summary says so, and the
+    // checkpoint it wrote continues the run.
+    const auto dir = writeTinyCase();
+    const auto out = dir / "interrupted";
+    std::filesystem::remove_all(out);
+    const std::vector<std::string> args{CGDEM_BINARY, "run", dir.string(), "--quiet", "--end", "100",
+                                        "--set", "output.probe_interval=0.001", "--out", out.string()};
+    std::vector<char*> argv;
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    pid_t child = 0;
+    ASSERT_EQ(posix_spawn(&child, CGDEM_BINARY, nullptr, nullptr, argv.data(), environ), 0);
+    auto probeRows = [&] {
+        std::ifstream in(out / "probes.csv");
+        std::string line, last;
+        int rows = 0;
+        while (std::getline(in, line)) ++rows, last = line;
+        return std::make_pair(rows, last);
+    };
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+    while (probeRows().first < 5 && std::chrono::steady_clock::now() < deadline)
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    ASSERT_GE(probeRows().first, 5) << "the run wrote no probes within 120 s";
+    ASSERT_EQ(kill(child, SIGINT), 0);
+    int status = 0;
+    ASSERT_EQ(waitpid(child, &status, 0), child);
+    ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << WTERMSIG(status);
+    EXPECT_EQ(WEXITSTATUS(status), 130);
+    nlohmann::json summary;
+    std::ifstream(out / "summary.json") >> summary;
+    EXPECT_EQ(summary["interrupted"]["signal"], SIGINT);
+    ASSERT_TRUE(std::filesystem::exists(out / "checkpoint_a.bin"));
+
+    const std::string lastRow = probeRows().second;
+    const double stoppedNear = std::stod(lastRow.substr(0, lastRow.find(',')));
+    std::string log;
+    EXPECT_EQ(run("run " + dir.string() + " --quiet --restart " + (out / "checkpoint_a.bin").string() +
+                  fmt::format(" --end {}", stoppedNear + 0.005) + " --out " + (dir / "continued").string(), &log), 0) << log;
+    nlohmann::json continued;
+    std::ifstream(dir / "continued" / "summary.json") >> continued;
+    EXPECT_GT(continued["restart"]["from_step"].get<long>(), 0);
+    EXPECT_EQ(continued["conservation"]["parcels_lost"], 0);
 }
 
 TEST(RunCase, RealPureDemSceneHasNoGasOrCouplingNodes) {
