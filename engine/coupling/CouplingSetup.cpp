@@ -33,7 +33,7 @@ CouplingSystem& couplingSystemOf(const CaseParams& params, graph::SimulationStat
         state.cellFields.push_back({"cluster_id", 1, {}, [ids] { return std::span<const std::int64_t>(*ids); }});
     }
     auto dragOut = std::make_shared<std::vector<double>>();
-    state.parcelFields.push_back({"drag_force", 3, [&coupling, &dem, dragOut] {
+    state.parcelFields.push_back({"drag_force", 3, [&dem, dragOut] {
                                       const auto& f = dem.fluid.dragForce;   // at the parcel's current velocity
                                       dragOut->assign(3 * dem.parcels.size(), 0.0);
                                       for (std::size_t i = 0; i < std::min(f.size(), dem.parcels.size()); ++i)
