@@ -265,18 +265,20 @@ TurbulenceStepReport RealizableKEpsilon::advance(double dt, const FaceDeltas& de
             matrix_.offDiagonal[e] = 0.0;
         }
     });
+    // Both equations: BiCGSTAB from the initial guess in x, then the positivity floor (counted).
     const SolverControl control{1e-9, 500};
-    x = dissipationOld;
-    for (std::size_t i = 0; i < wallCells_.size(); ++i) x[wallCells_[i]] = wallDissipation[i];
-    {
+    auto solveAndFloor = [&](double floor, int& iterations, long& clipped) {
         const JacobiPreconditioner preconditioner(matrix_);
         const SolveResult result = solveBiCgStab(matrix_, rhs, x, preconditioner, control);
-        report.dissipationIterations = result.iterations;
+        iterations = result.iterations;
         report.converged = report.converged && result.converged;
-    }
-    for (long c = 0; c < nCells; ++c) {
-        if (!(x[c] >= kMinDissipation)) { x[c] = kMinDissipation; ++report.clippedDissipation; }
-    }
+        for (long c = 0; c < nCells; ++c) {
+            if (!(x[c] >= floor)) { x[c] = floor; ++clipped; }
+        }
+    };
+    x = dissipationOld;
+    for (std::size_t i = 0; i < wallCells_.size(); ++i) x[wallCells_[i]] = wallDissipation[i];
+    solveAndFloor(kMinDissipation, report.dissipationIterations, report.clippedDissipation);
     for (std::size_t i = 0; i < wallCells_.size(); ++i) x[wallCells_[i]] = wallDissipation[i];
     fields_.dissipation = x;
 
@@ -287,15 +289,7 @@ TurbulenceStepReport RealizableKEpsilon::advance(double dt, const FaceDeltas& de
     });
     assemble(Equation::K, dt, deltas, gas, kOld, implicitRate, explicitSource, rhs);
     x = kOld;
-    {
-        const JacobiPreconditioner preconditioner(matrix_);
-        const SolveResult result = solveBiCgStab(matrix_, rhs, x, preconditioner, control);
-        report.kIterations = result.iterations;
-        report.converged = report.converged && result.converged;
-    }
-    for (long c = 0; c < nCells; ++c) {
-        if (!(x[c] >= kMinK)) { x[c] = kMinK; ++report.clippedK; }
-    }
+    solveAndFloor(kMinK, report.kIterations, report.clippedK);
     fields_.k = x;
     report.cappedViscosity = updateViscosity(deltas, &gradients);
     return report;
