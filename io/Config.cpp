@@ -476,6 +476,8 @@ ParticleParams readParticles(Section& section) {
     particles.count = section.take<long long>("count");
     particles.countOf = section.take<std::string>("count_of");
     particles.fill = section.take<std::string>("fill");
+    particles.fillPattern = section.take<std::string>("fill_pattern");
+    particles.fillSolidsFraction = section.take<double>("fill_solids_fraction");
     particles.contact = section.take<std::string>("contact");
     particles.youngsModulus = section.take<double>("youngs_modulus");
     particles.poissonRatio = section.take<double>("poisson_ratio");
@@ -699,7 +701,8 @@ Values gasValues(const GasParams& gas) {
 
 Values particleValues(const ParticleParams& particles) {
     return {{"density", particles.density}, {"diameter", particles.diameter}, {"count", particles.count},
-            {"count_of", particles.countOf}, {"fill", particles.fill}, {"contact", particles.contact},
+            {"count_of", particles.countOf}, {"fill", particles.fill}, {"fill_pattern", particles.fillPattern},
+            {"fill_solids_fraction", particles.fillSolidsFraction}, {"contact", particles.contact},
             {"youngs_modulus", particles.youngsModulus}, {"poisson_ratio", particles.poissonRatio},
             {"restitution", particles.restitution}, {"friction", particles.friction},
             {"rolling_friction", particles.rollingFriction}, {"rolling_model", particles.rollingModel},

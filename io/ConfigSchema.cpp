@@ -166,6 +166,12 @@ std::vector<SectionSchema> buildSchema() {
              "Whether count is primary particles (divided by l^3) or parcels."),
          required(key("fill", VT::String, std::nullopt, textCheck(checkFill, "box [x0,y0,z0] [x1,y1,z1] | below <z>"), "",
                       "Insertion region, coordinates in metres.")),
+         key("fill_pattern", VT::String, std::string("random"), oneOf({"random", "lattice"}), "",
+             "Placement: random sequential addition (jams near 38 % solids), or a face-centred cubic lattice "
+             "filled layer by layer from the bottom of the region up (a dense initial bed, e.g. a settled one)."),
+         key("fill_solids_fraction", VT::Float, 0.5, range(above(0.0), atMost(0.74)), "-",
+             "lattice: solids volume fraction of the lattice (at most 0.74, touching parcels).",
+             when("fill_pattern", {"lattice"})),
          key("contact", VT::String, std::string("hertz_mindlin"), oneOf({"hertz_mindlin", "linear_spring_dashpot"}), "",
              "Normal contact model."),
          key("youngs_modulus", VT::Float, 1e7, positive(), "Pa", "Young's modulus."),

@@ -65,7 +65,10 @@ void fillFromParams(DemSystem& dem, const CaseParams& params, const mesh::Mesh& 
         }
         return true;
     };
-    fillBox(dem, box, count, particles.diameter, particles.seed, 200, inside);
+    if (particles.fillPattern == "lattice")
+        fillLattice(dem, box, count, particles.diameter, particles.fillSolidsFraction, particles.seed, inside);
+    else
+        fillBox(dem, box, count, particles.diameter, particles.seed, 200, inside);
 }
 
 namespace {

@@ -1,6 +1,8 @@
 #include "engine/dem/Filling.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <random>
 #include <unordered_map>
 #include <vector>
@@ -54,6 +56,58 @@ std::size_t fillBox(DemSystem& dem, const FillBox& box, std::size_t count, doubl
         throw InputError(fmt::format("particles.count: placed only {} of {} parcels of diameter {:.4g} m in the fill "
                                      "box without overlap; enlarge the box or reduce the count",
                                      placed, count, diameter));
+    return placed;
+}
+
+std::size_t fillLattice(DemSystem& dem, const FillBox& box, std::size_t count, double primaryDiameter,
+                        double solidsFraction, unsigned seed, const std::function<bool(const Vec3&, double)>& accept) {
+    const double diameter = dem.settings().coarseGraining.scaleFactor * primaryDiameter;
+    const double radius = 0.5 * diameter;
+    const double touching = std::numbers::pi / (3.0 * std::numbers::sqrt2);
+    if (!(solidsFraction > 0.0 && solidsFraction <= touching))
+        throw InputError(fmt::format("particles.fill_solids_fraction = {}: expected 0 < fraction <= {:.4f} (touching "
+                                     "face-centred cubic packing)", solidsFraction, touching));
+    const double edge = diameter * std::cbrt(2.0 * std::numbers::pi / (3.0 * solidsFraction));
+    // Nearest lattice neighbours are a/√2 apart; jitter of at most a third of the gap on each parcel keeps
+    // every pair apart (rounding guard: a fraction at the touching limit gets no jitter).
+    const double jitter = std::max(0.0, (edge / std::numbers::sqrt2 - diameter) / 3.0);
+    const Vec3 lower = box.lower + Vec3::Constant(radius + jitter), upper = box.upper - Vec3::Constant(radius + jitter);
+    if (!(upper.array() > lower.array()).all())
+        throw InputError(fmt::format("particles.fill: the box is smaller than one parcel of diameter {:.4g} m", diameter));
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> unit(-1.0, 1.0);
+    auto jittered = [&](const Vec3& site) {
+        Vec3 offset;
+        do offset = Vec3(unit(rng), unit(rng), unit(rng));
+        while (offset.squaredNorm() > 1.0);
+        return Vec3(site + jitter * offset);
+    };
+    const double half = 0.5 * edge;
+    const int columns = static_cast<int>(std::floor((upper.x() - lower.x()) / half)) + 1;
+    const int rows = static_cast<int>(std::floor((upper.y() - lower.y()) / half)) + 1;
+    std::size_t placed = 0;
+    std::vector<Vec3> layer;
+    // Layer k at z = k a/2 holds the sites (i, j) a/2 with i + j + k even: the fcc lattice.
+    for (int k = 0; placed < count; ++k) {
+        const double z = lower.z() + k * half;
+        if (z > upper.z()) break;
+        layer.clear();
+        for (int j = 0; j < rows; ++j)
+            for (int i = (j + k) % 2; i < columns; i += 2) {
+                const Vec3 site(lower.x() + i * half, lower.y() + j * half, z);
+                if (!accept || accept(site, radius + jitter)) layer.push_back(site);
+            }
+        if (placed + layer.size() > count) std::shuffle(layer.begin(), layer.end(), rng);
+        for (const Vec3& site : layer) {
+            if (placed == count) break;
+            dem.insert(jittered(site), Vec3::Zero(), primaryDiameter);
+            ++placed;
+        }
+    }
+    if (placed < count)
+        throw InputError(fmt::format("particles.count: the lattice at solids fraction {} holds only {} of {} parcels of "
+                                     "diameter {:.4g} m in the fill region; raise the region's top or the fraction",
+                                     solidsFraction, placed, count, diameter));
     return placed;
 }
 

@@ -64,6 +64,8 @@ struct ParticleParams {
     long long count = 0;            // number of primary particles represented (or parcels, see countOf)
     std::string countOf = "particles"; // "particles" (divided by l^3) or "parcels"
     std::string fill;               // e.g. "box [x0,y0,z0] [x1,y1,z1]" or "below 0.15"
+    std::string fillPattern = "random"; // "random" (sequential addition) or "lattice" (fcc, from the bottom up)
+    double fillSolidsFraction = 0.5;    // lattice: solids volume fraction of the packing
     std::string contact = "hertz_mindlin";
     double youngsModulus = 1e7;     // [Pa]
     double poissonRatio = 0.3;
