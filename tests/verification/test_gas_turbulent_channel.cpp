@@ -23,11 +23,15 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 #include <vector>
 
 #include "GasTestSupport.hpp"
+#include "engine/gas/RealizableKEpsilon.hpp"
+#include "engine/gas/WallFunctions.hpp"
 
 using namespace cgdem;
 using namespace cgdem::gas;
@@ -36,6 +40,7 @@ namespace {
 
 struct ChannelResult {
     double skinFriction = 0.0;      // from the developed pressure gradient
+    double frictionReynolds = 0.0;  // Re_tau = u_tau h / nu
     double firstCellYPlus = 0.0;
     double worstLogLawError = 0.0;  // max |u+ - u+_log| / u+_log over the log-region cells
     int logLawCells = 0;
@@ -120,6 +125,7 @@ ChannelResult runChannel(double reynolds, int cellsAcross) {
     const double tauWall = -h * slope;
     result.skinFriction = tauWall / (0.5 * rho * bulk * bulk);
     const double uTau = std::sqrt(tauWall / rho), nu = mu / rho;
+    result.frictionReynolds = uTau * h / nu;
     // Log law in the column at x = 12.5 h.
     for (mesh::Index c = 0; c < mesh->nCells(); ++c) {
         const Vec3& x = mesh->cellCentres[c];
@@ -137,9 +143,114 @@ ChannelResult runChannel(double reynolds, int cellsAcross) {
     return result;
 }
 
+// The grid-converged solution of the same model equations for the same wall-function conditions: the
+// fully developed half channel in wall units (u_tau = nu = 1, half height h+ = Re_tau) on y0+ < y+ < h+,
+// y0+ the centre of the wall-adjacent cell, where the standard wall functions give k+ = Cmu^(-1/2) and
+// e+ = 1 / (kappa y0+) (Dirichlet) and u+ = ln(E y0+) / kappa; symmetry at h+. The total stress is
+// (1 + nu_t+) du+/dy+ = 1 - y+/h+ (the momentum balance), and k and e follow the realizable model of
+// RealizableKEpsilon.hpp for this pure shear (S = |du/dy|, W = 0, so As = sqrt(6) cos(pi/6) and
+// Cmu = 1 / (A0 + As k S / e)), on 400 cells stretched geometrically from y0+ to h+ (the result changes
+// by less than 1e-4 on 1600). The bulk velocity takes the law of the wall (u+ = y+ below 11.225, the log
+// law above) from the wall to y0+. Options for the check of the solver itself: constant stress (no
+// pressure gradient, so the log law must come out) and the realizable C2 term without its sqrt(nu e).
+struct ConvergedChannel {
+    double bulkPlus = 0.0, reynolds = 0.0, skinFriction = 0.0;
+    double worstEddyViscosityDeviation = 0.0;   // max |nu_t+ / (kappa y+) - 1| over y0+ < y+ < 0.2 h+
+};
+
+ConvergedChannel convergedModelChannel(double hPlus, double y0Plus, bool decreasingStress = true, bool sqrtNuE = true) {
+    const double kappa = 0.41, logE = 9.8, cmuWall = 0.09, as = std::sqrt(6.0) * std::cos(std::numbers::pi / 6.0);
+    const int n = 400;
+    std::vector<double> yf(n + 1), yc(n), k(n), e(n), nut(n), strain(n);
+    for (int i = 0; i <= n; ++i) yf[i] = y0Plus * std::pow(hPlus / y0Plus, static_cast<double>(i) / n);
+    for (int i = 0; i < n; ++i) yc[i] = 0.5 * (yf[i] + yf[i + 1]);
+    const double kWall = 1.0 / std::sqrt(cmuWall), eWall = 1.0 / (kappa * y0Plus);
+    for (int i = 0; i < n; ++i) {
+        k[i] = kWall;
+        e[i] = 1.0 / (kappa * yc[i]);
+        nut[i] = cmuWall * k[i] * k[i] / e[i];
+    }
+    auto stress = [&](double y) { return decreasingStress ? 1.0 - y / hPlus : 1.0; };
+    auto faceNut = [&](int i) {   // face i between cells i - 1 and i; face 0 is the wall-cell centre y0+
+        if (i == 0) return kappa * y0Plus;
+        const double w = (yc[i] - yf[i]) / (yc[i] - yc[i - 1]);
+        return w * nut[i - 1] + (1.0 - w) * nut[i];
+    };
+    // d/dy((1 + nu_t / sigma) dphi/dy) + source - rate phi = 0, phi(y0+) = wallValue, zero flux at h+.
+    auto solve = [&](double sigma, const std::vector<double>& source, const std::vector<double>& rate, double wallValue) {
+        std::vector<double> lower(n), diagonal(n), upper(n), rhs(n), x(n);
+        for (int i = 0; i < n; ++i) {
+            const double width = yf[i + 1] - yf[i];
+            const double west = (1.0 + faceNut(i) / sigma) / (yc[i] - (i == 0 ? y0Plus : yc[i - 1]));
+            const double east = i == n - 1 ? 0.0 : (1.0 + faceNut(i + 1) / sigma) / (yc[i + 1] - yc[i]);
+            lower[i] = i == 0 ? 0.0 : -west;
+            upper[i] = -east;
+            diagonal[i] = west + east + rate[i] * width;
+            rhs[i] = source[i] * width + (i == 0 ? west * wallValue : 0.0);
+        }
+        for (int i = 1; i < n; ++i) {   // Thomas algorithm
+            const double m = lower[i] / diagonal[i - 1];
+            diagonal[i] -= m * upper[i - 1];
+            rhs[i] -= m * rhs[i - 1];
+        }
+        x[n - 1] = rhs[n - 1] / diagonal[n - 1];
+        for (int i = n - 2; i >= 0; --i) x[i] = (rhs[i] - upper[i] * x[i + 1]) / diagonal[i];
+        return x;
+    };
+    double change = 1.0;
+    for (int iteration = 0; iteration < 5000 && change > 1e-11; ++iteration) {
+        std::vector<double> source(n), rate(n);
+        for (int i = 0; i < n; ++i) {
+            strain[i] = stress(yc[i]) / (1.0 + nut[i]);
+            source[i] = realizable::c1(strain[i] * k[i] / e[i]) * strain[i] * e[i];
+            rate[i] = realizable::kC2 * e[i] / (k[i] + (sqrtNuE ? std::sqrt(e[i]) : 0.0));
+        }
+        const std::vector<double> eNew = solve(realizable::kSigmaDissipation, source, rate, eWall);
+        for (int i = 0; i < n; ++i) {
+            e[i] = 0.7 * e[i] + 0.3 * eNew[i];
+            source[i] = nut[i] * strain[i] * strain[i];
+            rate[i] = e[i] / k[i];
+        }
+        const std::vector<double> kNew = solve(realizable::kSigmaK, source, rate, kWall);
+        change = 0.0;
+        for (int i = 0; i < n; ++i) {
+            k[i] = 0.7 * k[i] + 0.3 * kNew[i];
+            const double viscosity = k[i] * k[i] / e[i] / (realizable::kA0 + as * k[i] * strain[i] / e[i]);
+            change = std::max(change, std::abs(viscosity - nut[i]) / nut[i]);
+            nut[i] = viscosity;
+        }
+    }
+    EXPECT_LT(change, 1e-10) << "the converged model channel did not converge";
+    ConvergedChannel result;
+    // u+ from the stress, trapezoidal from y0+; the bulk from the law of the wall below y0+.
+    double y = y0Plus, u = std::log(logE * y0Plus) / kappa, slope = stress(y0Plus) / (1.0 + kappa * y0Plus);
+    double integral = 0.0;
+    const int innerSteps = 20000;
+    for (int j = 0; j < innerSteps; ++j) {
+        const double yi = (j + 0.5) * y0Plus / innerSteps;
+        integral += (yi < wall::kYPlusLaminar ? yi : std::log(logE * yi) / kappa) * y0Plus / innerSteps;
+    }
+    for (int i = 0; i < n; ++i) {
+        const double nextSlope = stress(yc[i]) / (1.0 + nut[i]);
+        const double next = u + 0.5 * (slope + nextSlope) * (yc[i] - y);
+        integral += 0.5 * (u + next) * (yc[i] - y);
+        y = yc[i]; u = next; slope = nextSlope;
+        if (y < 0.2 * hPlus)
+            result.worstEddyViscosityDeviation =
+                std::max(result.worstEddyViscosityDeviation, std::abs(nut[i] / (kappa * y) - 1.0));
+    }
+    integral += u * (hPlus - y);
+    result.bulkPlus = integral / hPlus;
+    result.reynolds = 2.0 * hPlus * result.bulkPlus;
+    result.skinFriction = 2.0 / (result.bulkPlus * result.bulkPlus);
+    return result;
+}
+
+double dean(double reynolds) { return 0.073 * std::pow(reynolds, -0.25); }
+
 void expectChannel(double reynolds, int cellsAcross, double frictionTolerance) {
     const ChannelResult r = runChannel(reynolds, cellsAcross);
-    const double dean = 0.073 * std::pow(reynolds, -0.25);
+    const double dean = ::dean(reynolds);
     std::printf("Re = %.0e: Cf = %.5f, Dean %.5f (%+.2f %%), first cell y+ = %.1f, log-law error %.2f %% over %d cells, "
                 "%d steps (change %.1e)\n",
                 reynolds, r.skinFriction, dean, 100.0 * (r.skinFriction / dean - 1.0), r.firstCellYPlus,
@@ -166,3 +277,33 @@ TEST(GasTurbulentChannel, SkinFrictionAndLogLawAtRe1e5) { expectChannel(1e5, 16,
 TEST(GasTurbulentChannel, DISABLED_SkinFrictionWithin5PercentOfDeanAtRe1e4) { expectChannel(1e4, 4, 0.05); }
 
 TEST(GasTurbulentChannel, DISABLED_SkinFrictionWithin5PercentOfDeanAtRe1e5) { expectChannel(1e5, 16, 0.05); }
+
+// The reference solver itself: in a constant-stress layer and without the sqrt(nu e) of the realizable C2
+// term, the model's equilibrium (k+ = 3.33, e+ = 1 / (kappa y+), Cmu = 0.09, C1 = 0.43) is the log law
+// with nu_t+ = kappa y+ exactly, since kappa^2 = (C2 Cmu^(1/2) - C1) sigma_e = 0.168. Far from the wall
+// (y0+ = 500), where the molecular viscosity in the diffusion terms is negligible.
+TEST(GasTurbulentChannel, ConvergedModelSolverGivesTheLogLawInAConstantStressLayer) {
+    const ConvergedChannel c = convergedModelChannel(1e5, 500.0, false, false);
+    std::printf("constant stress, no sqrt(nu e): max |nu_t+ / (kappa y+) - 1| = %.4f\n", c.worstEddyViscosityDeviation);
+    EXPECT_LT(c.worstEddyViscosityDeviation, 0.02);
+}
+
+// What the model with standard wall functions gives without discretisation error, at the friction Reynolds
+// number and first-cell y+ of the finite-volume runs (see the head of this file), and how far the
+// finite-volume channel is from it: its own discretisation error.
+void expectAgreementWithConvergedModel(double reynolds, int cellsAcross, double tolerance) {
+    const ChannelResult r = runChannel(reynolds, cellsAcross);
+    const ConvergedChannel c = convergedModelChannel(r.frictionReynolds, r.firstCellYPlus);
+    std::printf("Re_tau = %.0f, y0+ = %.1f: converged model Cf = %.5f (Re = %.0f, %+.2f %% of Dean), finite volume "
+                "Cf = %.5f (%+.2f %% of Dean), finite volume / converged %+.2f %%\n",
+                r.frictionReynolds, r.firstCellYPlus, c.skinFriction, c.reynolds,
+                100.0 * (c.skinFriction / dean(c.reynolds) - 1.0), r.skinFriction,
+                100.0 * (r.skinFriction / dean(reynolds) - 1.0), 100.0 * (r.skinFriction / c.skinFriction - 1.0));
+    EXPECT_NEAR(r.skinFriction, c.skinFriction, tolerance * c.skinFriction);
+    // The model itself against the correlation (10 %: see the head of this file for the measured figures).
+    EXPECT_NEAR(c.skinFriction, dean(c.reynolds), 0.10 * dean(c.reynolds));
+}
+
+TEST(GasTurbulentChannel, FiniteVolumeAgreesWithTheConvergedModelAtRe1e5) { expectAgreementWithConvergedModel(1e5, 16, 0.03); }
+
+TEST(GasTurbulentChannel, FiniteVolumeAgreesWithTheConvergedModelAtRe1e4) { expectAgreementWithConvergedModel(1e4, 4, 0.10); }
