@@ -10,16 +10,39 @@
 // law of the wall u+ = ln(E y+) / kappa (kappa = 0.41, E = 9.8) within 5 %, with u_tau = sqrt(tau_w / rho)
 // from the same pressure gradient.
 //
-// Measured (first cell y+ -> C_f against Dean): Re = 1e4: y+ 71 -12.6 %, 47 -13.4 %, 35 -14.0 %, 23
-// -15.7 %; Re = 1e5: y+ 183 -6.1 %, 137 -6.6 %, 109 -7.1 %, 91 -7.5 %, 68 -8.3 %, 45 -9.5 %. The wall
-// functions are exact in the first cell (k / u_tau^2 = 3.33, e = u_tau^3 / (kappa y)); the deficit is in
-// the next cells of the log layer, where the two-point velocity gradient of the 1/y shear overestimates
-// the strain rate (by 21 % in the second cell) and the diffusion of e out of the fixed wall cell
-// overestimates e (by 24 %), so mu_t there is 25-35 % below kappa rho u_tau y and the bulk u+ is about one
-// unit above the log law. At Re = 1e4 (Re_tau = 300) the log law integrated from the wall itself gives
-// C_f 6 % below Dean. So the enabled tests hold C_f to 10 % (Re = 1e5) and 16 % (Re = 1e4) of Dean; the
-// 5 % of the issue is a DISABLED_ test until the near-wall cells are treated better (e.g. the log-law
-// strain rate in the second cell, or a two-layer model).
+// The wall treatment is the standard one of Launder & Spalding (1974) as Fluent implements it: wall shear
+// tau_w = mu_w U_P / y_P with mu_w = mu y* kappa / ln(E y*), y* = rho Cmu^(1/4) k_P^(1/2) y_P / mu, on the
+// wall faces of the momentum equation; G_k = tau_w^2 / (kappa rho Cmu^(1/4) k_P^(1/2) y_P) in the wall
+// cell; e_P = Cmu^(3/4) k_P^(3/2) / (kappa y_P) fixed in the wall cell (its row eliminated); Cmu = 0.09 in
+// its mu_t. To separate the model from the discretisation, convergedModelChannel below solves the same
+// equations from the same first-cell conditions without discretisation error (400 stretched cells).
+//
+// Measured, first cell y+ -> C_f against Dean for the finite-volume channel / the converged model / the
+// finite volume against the converged model (runChannel with 2-6 cells across h at Re = 1e4 and 6-24 at
+// Re = 1e5, convergedModelChannel at its Re_tau and y+; the enabled cases are y+ 35 and 68):
+//   Re = 1e4 (Re_tau 280): y+ 71 -12.6 / -0.2 / -14.2 %; 47 -13.4 / -4.5 / -10.6 %; 35 -14.0 / -7.3 / -8.2 %;
+//                          23 -15.7 / -10.8 / -6.2 %.
+//   Re = 1e5 (Re_tau 2170): y+ 183 -6.1 / -3.0 / -3.6 %; 137 -6.6 / -4.2 / -2.8 %; 109 -7.1 / -5.0 / -2.5 %;
+//                          91 -7.5 / -5.7 / -2.3 %; 68 -8.3 / -6.6 / -2.1 %; 45 -9.5 / -7.8 / -2.1 %.
+// So the realizable model with standard wall functions is itself 6.6 % (Re = 1e5, y+ 68) and 7.3 %
+// (Re = 1e4, y+ 35) below Dean on these meshes, whatever the discretisation. About 2.5-3 points of that
+// are the sqrt(nu e) in the C2 e^2 / (k + sqrt(nu e)) sink of Shih et al. (1995), which at y+ = 35 (100)
+// lowers the destruction of e by 8 % (5 %), so e is high and mu_t below kappa rho u_tau y above the wall
+// cell (without it the converged C_f is -4.0 % at Re = 1e5, y+ 68 and -4.8 % at Re = 1e4, y+ 35); the rest
+// is the outer layer of the model, where its u+ rises above the log law (by about 1 at the centre
+// plane), and the log law integrated from the wall alone gives -6 % at Re_tau = 300. The C_f within 5 % of
+// the issue therefore stays a DISABLED_ test: it needs a different model or first-cell y+ above ~110
+// (Re = 1e5) and ~50 (Re = 1e4), not a better discretisation.
+// The discretisation adds 2 % at Re = 1e5 and 8 % at Re = 1e4 (three cells above the wall cell). Near the
+// wall its errors are those of two-point differences of the log-law profiles, the same at every y+ (the
+// profile is self-similar): across the first interior face (y_N = 3 y_P) (u_N - u_P) / dy overestimates
+// du/dy by 10 % and (e_P - e_N) / dy overestimates -de/dy by 33 %, and the cell gradient of the second cell
+// overestimates its shear by 21 %. Replacing all three by the gradients of the log-law profiles through
+// the two cell values (tried, not kept) left C_f at Re = 1e5, y+ 68 at -8.3 %: the e-flux
+// correction alone gives -5.3 %, the shear correction alone -10.3 % (less production of k), the momentum
+// flux correction alone -9.5 %; they cancel, and none reaches the converged model's -6.6 % consistently.
+// The enabled tests hold C_f to 10 % (Re = 1e5) and 16 % (Re = 1e4) of Dean, and the finite volume to
+// 3 % (Re = 1e5) and 10 % (Re = 1e4) of the converged model.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -272,8 +295,8 @@ TEST(GasTurbulentChannel, SkinFrictionAndLogLawAtRe1e4) { expectChannel(1e4, 4, 
 
 TEST(GasTurbulentChannel, SkinFrictionAndLogLawAtRe1e5) { expectChannel(1e5, 16, 0.10); }
 
-// The issue's 5 %: C_f is 14 % (Re = 1e4) and 8 % (Re = 1e5) below Dean with the standard wall functions on
-// these meshes (see the head of this file).
+// The issue's 5 %: C_f is 14 % (Re = 1e4) and 8.3 % (Re = 1e5) below Dean with the standard wall functions
+// on these meshes, and the converged model itself 7.3 % and 6.6 % below (see the head of this file).
 TEST(GasTurbulentChannel, DISABLED_SkinFrictionWithin5PercentOfDeanAtRe1e4) { expectChannel(1e4, 4, 0.05); }
 
 TEST(GasTurbulentChannel, DISABLED_SkinFrictionWithin5PercentOfDeanAtRe1e5) { expectChannel(1e5, 16, 0.05); }
