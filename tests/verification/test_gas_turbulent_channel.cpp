@@ -31,8 +31,9 @@
 // cell (without it the converged C_f is -4.0 % at Re = 1e5, y+ 68 and -4.8 % at Re = 1e4, y+ 35); the rest
 // is the outer layer of the model, where its u+ rises above the log law (by about 1 at the centre
 // plane), and the log law integrated from the wall alone gives -6 % at Re_tau = 300. The C_f within 5 % of
-// the issue therefore stays a DISABLED_ test: it needs a different model or first-cell y+ above ~110
-// (Re = 1e5) and ~50 (Re = 1e4), not a better discretisation.
+// the issue therefore stays a DISABLED_ test: even without discretisation error the model reaches -5 %
+// only for first-cell y+ above ~110 (Re = 1e5) and ~45 (Re = 1e4), so no better discretisation can bring
+// these meshes inside 5 %; that needs a different model (or near-wall treatment of it).
 // The discretisation adds 2 % at Re = 1e5 and 8 % at Re = 1e4 (three cells above the wall cell). Near the
 // wall its errors are those of two-point differences of the log-law profiles, the same at every y+ (the
 // profile is self-similar): across the first interior face (y_N = 3 y_P) (u_N - u_P) / dy overestimates
