@@ -473,6 +473,11 @@ ParticleParams readParticles(Section& section) {
     ParticleParams particles;
     particles.density = section.take<double>("density");
     particles.diameter = section.take<double>("diameter");
+    particles.sizeDistribution = section.take<std::string>("size_distribution");
+    particles.diameterIs = section.take<std::string>("diameter_is");
+    particles.distributionBasis = section.take<std::string>("distribution_basis");
+    particles.geometricStd = section.takeOptional<double>("geometric_std").value_or(0.0);
+    particles.sizeCutoff = section.take<double>("size_cutoff");
     particles.count = section.take<long long>("count");
     particles.countOf = section.take<std::string>("count_of");
     particles.fill = section.take<std::string>("fill");
@@ -700,7 +705,10 @@ Values gasValues(const GasParams& gas) {
 }
 
 Values particleValues(const ParticleParams& particles) {
-    return {{"density", particles.density}, {"diameter", particles.diameter}, {"count", particles.count},
+    return {{"density", particles.density}, {"diameter", particles.diameter},
+            {"size_distribution", particles.sizeDistribution}, {"diameter_is", particles.diameterIs},
+            {"distribution_basis", particles.distributionBasis}, {"geometric_std", particles.geometricStd},
+            {"size_cutoff", particles.sizeCutoff}, {"count", particles.count},
             {"count_of", particles.countOf}, {"fill", particles.fill}, {"fill_pattern", particles.fillPattern},
             {"fill_solids_fraction", particles.fillSolidsFraction}, {"contact", particles.contact},
             {"youngs_modulus", particles.youngsModulus}, {"poisson_ratio", particles.poissonRatio},

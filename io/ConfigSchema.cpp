@@ -157,9 +157,23 @@ std::vector<SectionSchema> buildSchema() {
         std::nullopt});
 
     const auto lsd = when("contact", {"linear_spring_dashpot"});
+    const auto logNormal = when("size_distribution", {"log_normal"});
     sections.push_back({"particles", SectionKind::Table, false, "Primary particles; absent = no DEM (pure CFD).",
         {key("density", VT::Float, 2500.0, positive(), "kg/m3", "Primary particle density."),
-         required(key("diameter", VT::Float, std::nullopt, positive(), "m", "Primary particle diameter d0.")),
+         required(key("diameter", VT::Float, std::nullopt, positive(), "m",
+                      "Primary particle diameter d0; with size_distribution = \"log_normal\" its d32 or d50 (diameter_is).")),
+         key("size_distribution", VT::String, std::string("monodisperse"), oneOf({"monodisperse", "log_normal"}), "",
+             "Primary sizes: one diameter, or a log-normal truncated at geometric_std^(+-size_cutoff) around its "
+             "median; each parcel holds l^3 primaries of one size, drawn by number (seeded)."),
+         key("diameter_is", VT::String, std::string("d32"), oneOf({"d32", "d50"}), "",
+             "log_normal: what diameter is: the Sauter mean d32, or the median d50 of distribution_basis.", logNormal),
+         key("distribution_basis", VT::String, std::string("volume"), oneOf({"number", "volume"}), "",
+             "log_normal: whether the distribution (its median and truncation) is by number or by volume (mass, as "
+             "sieves and laser diffraction give it); sigma_g is the same for both.", logNormal),
+         required(key("geometric_std", VT::Float, std::nullopt, range(above(1.0)), "-",
+                      "log_normal: geometric standard deviation sigma_g = exp(std of ln d).", logNormal)),
+         key("size_cutoff", VT::Float, 3.0, range(above(0.0), atMost(10.0)), "-",
+             "log_normal: truncation at sigma_g^(+-size_cutoff) around the median.", logNormal),
          required(key("count", VT::Integer, std::nullopt, range(atLeast(0.0)), "",
                       "Number of primary particles (or parcels, see count_of).")),
          key("count_of", VT::String, std::string("particles"), oneOf({"particles", "parcels"}), "",

@@ -1,4 +1,5 @@
 #include "engine/dem/CoarseGraining.hpp"
+#include "engine/dem/SizeDistribution.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -103,8 +104,9 @@ DemTimeStep demTimeStep(const ParticleParams& particles, const CoarseGrainingRul
     if (!(particles.diameter > 0.0))
         throw InputError(fmt::format("particles.diameter: expected d > 0, got {}", particles.diameter));
     DemTimeStep result;
-    result.basisDiameter =
-        rules.timeStepBasis == TimeStepBasis::Parcel ? particles.diameter * rules.scaleFactor : particles.diameter;
+    // The smallest primary of a size distribution has the shortest Rayleigh time.
+    const double smallest = SizeDistribution::fromParams(particles).smallest();
+    result.basisDiameter = rules.timeStepBasis == TimeStepBasis::Parcel ? smallest * rules.scaleFactor : smallest;
     result.basisRayleigh = rayleighTime(0.5 * result.basisDiameter, particles.density, particles.youngsModulus,
                                         particles.poissonRatio);
     // The Rayleigh criterion holds for a particle of the parcel's size and material (k = 2); under L3
@@ -114,7 +116,7 @@ DemTimeStep demTimeStep(const ParticleParams& particles, const CoarseGrainingRul
     const double beta = std::abs(dampingBeta(rules.restitution));
     const double zeta0 = particles.contact == "linear_spring_dashpot" ? beta : std::sqrt(5.0 / 6.0) * beta;
     result.contactFactor = scaledContactTimeFactor(rules.scaleFactor, rules.forceExponent, zeta0);
-    const double parcelRayleigh = rayleighTime(0.5 * particles.diameter * rules.scaleFactor, particles.density,
+    const double parcelRayleigh = rayleighTime(0.5 * smallest * rules.scaleFactor, particles.density,
                                                particles.youngsModulus, particles.poissonRatio);
     result.rayleigh = std::min(result.basisRayleigh, result.contactFactor * parcelRayleigh);
     if (!time.demDt) {

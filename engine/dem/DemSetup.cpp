@@ -8,6 +8,7 @@
 #include "engine/dem/BedVoidage.hpp"
 #include "engine/dem/DemCheckpoint.hpp"
 #include "engine/dem/Filling.hpp"
+#include "engine/dem/SizeDistribution.hpp"
 #include "engine/dem/WallContacts.hpp"
 #include "mesh/InputError.hpp"
 #include "mesh/PointLocator.hpp"
@@ -65,10 +66,11 @@ void fillFromParams(DemSystem& dem, const CaseParams& params, const mesh::Mesh& 
         }
         return true;
     };
+    const std::vector<double> diameters = SizeDistribution::fromParams(particles).sample(count, particles.seed);
     if (particles.fillPattern == "lattice")
-        fillLattice(dem, box, count, particles.diameter, particles.fillSolidsFraction, particles.seed, inside);
+        fillLattice(dem, box, diameters, particles.fillSolidsFraction, particles.seed, inside);
     else
-        fillBox(dem, box, count, particles.diameter, particles.seed, 200, inside);
+        fillBox(dem, box, diameters, particles.seed, 200, inside);
 }
 
 namespace {
@@ -128,6 +130,16 @@ DemSystem& demSystemOf(const CaseParams& params, graph::SimulationState& state) 
         return sum;
     };
     summary["scale_factor"] = [&dem] { return dem.settings().coarseGraining.scaleFactor; };
+    // Sauter mean of the primaries the parcels hold (each parcel l³ primaries of its d0): checks a size distribution.
+    summary["particles.sauter_diameter_m"] = [&dem] {
+        double cubes = 0.0, squares = 0.0;
+        for (std::size_t i = 0; i < dem.parcels.size(); ++i) {
+            const double d0 = dem.parcels.primaryDiameter[i], n = std::pow(dem.parcels.scaleFactor[i], 3);
+            cubes += n * d0 * d0 * d0;
+            squares += n * d0 * d0;
+        }
+        return squares > 0.0 ? cubes / squares : 0.0;
+    };
     summary["health.max_overlap_rel"] = [&dem] { return dem.maxOverlapRelative(); };
     summary["dem.kinetic_energy_j"] = [&dem] { return dem.kineticEnergy(); };
     // Sub-steps computed by this process (not checkpointed): a restarted run reports only its own part.

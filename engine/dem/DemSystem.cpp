@@ -115,8 +115,10 @@ void DemSystem::clearWallForces() {
 }
 
 double DemSystem::skinDistance() const {
-    return settings_.skinFraction * settings_.coarseGraining.scaleFactor *
-           (parcels.empty() ? 0.0 : parcels.primaryDiameter[0]);
+    // A fraction of the smallest parcel diameter: a minimum does not depend on the summation order, so the
+    // rebuild decisions are the same at any thread count.
+    if (parcels.empty()) return 0.0;
+    return settings_.skinFraction * 2.0 * *std::min_element(parcels.radius.begin(), parcels.radius.end());
 }
 
 std::uint64_t DemSystem::pairKey(std::size_t i, std::size_t j) const {

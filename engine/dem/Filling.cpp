@@ -13,30 +13,39 @@
 
 namespace cgdem::dem {
 
-std::size_t fillBox(DemSystem& dem, const FillBox& box, std::size_t count, double primaryDiameter, unsigned seed,
+std::size_t fillBox(DemSystem& dem, const FillBox& box, std::span<const double> primaryDiameters, unsigned seed,
                     std::size_t attemptsPerParcel, const std::function<bool(const Vec3&, double)>& accept) {
-    const double diameter = dem.settings().coarseGraining.scaleFactor * primaryDiameter;
-    const double radius = 0.5 * diameter;
-    const Vec3 lower = box.lower + Vec3::Constant(radius), upper = box.upper - Vec3::Constant(radius);
-    if (!(upper.array() > lower.array()).all())
-        throw InputError(fmt::format("particles.fill: the box is smaller than one parcel of diameter {:.4g} m", diameter));
+    const double scale = dem.settings().coarseGraining.scaleFactor;
+    const std::size_t count = primaryDiameters.size();
+    if (count == 0) return 0;
+    // The draws are those of std::uniform_real_distribution(lower, upper) per axis, u (b − a) + a.
+    const double largest = scale * *std::max_element(primaryDiameters.begin(), primaryDiameters.end());
+    if (!((box.upper - box.lower).array() > largest).all())
+        throw InputError(fmt::format("particles.fill: the box is smaller than one parcel of diameter {:.4g} m", largest));
     std::mt19937_64 rng(seed);
-    std::uniform_real_distribution<double> ux(lower.x(), upper.x()), uy(lower.y(), upper.y()), uz(lower.z(), upper.z());
-    // Hash grid with cell = diameter: overlapping partners lie in the 27 neighbouring cells.
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    // Hash grid with cell = the largest diameter: overlapping partners lie in the 27 neighbouring cells.
     auto cellOf = [&](const Vec3& x) {
-        return Eigen::Vector3i(static_cast<int>(std::floor((x.x() - box.lower.x()) / diameter)),
-                               static_cast<int>(std::floor((x.y() - box.lower.y()) / diameter)),
-                               static_cast<int>(std::floor((x.z() - box.lower.z()) / diameter)));
+        return Eigen::Vector3i(static_cast<int>(std::floor((x.x() - box.lower.x()) / largest)),
+                               static_cast<int>(std::floor((x.y() - box.lower.y()) / largest)),
+                               static_cast<int>(std::floor((x.z() - box.lower.z()) / largest)));
     };
     auto hash = [](int i, int j, int k) {
         return (static_cast<std::int64_t>(i) * 73856093) ^ (static_cast<std::int64_t>(j) * 19349663) ^
                (static_cast<std::int64_t>(k) * 83492791);
     };
-    std::unordered_map<std::int64_t, std::vector<Vec3>> grid;
+    struct Placed {
+        Vec3 centre;
+        double radius;
+    };
+    std::unordered_map<std::int64_t, std::vector<Placed>> grid;
     std::size_t placed = 0;
-    const std::size_t maxAttempts = attemptsPerParcel * std::max<std::size_t>(count, 1);
+    const std::size_t maxAttempts = attemptsPerParcel * count;
     for (std::size_t attempt = 0; placed < count && attempt < maxAttempts; ++attempt) {
-        const Vec3 x(ux(rng), uy(rng), uz(rng));
+        const double radius = 0.5 * scale * primaryDiameters[placed];
+        const Vec3 lower = box.lower + Vec3::Constant(radius), upper = box.upper - Vec3::Constant(radius);
+        Vec3 x;
+        for (int axis = 0; axis < 3; ++axis) x[axis] = unit(rng) * (upper[axis] - lower[axis]) + lower[axis];
         const Eigen::Vector3i c = cellOf(x);
         bool free = true;
         for (int dk = -1; dk <= 1 && free; ++dk)
@@ -44,24 +53,35 @@ std::size_t fillBox(DemSystem& dem, const FillBox& box, std::size_t count, doubl
                 for (int di = -1; di <= 1 && free; ++di) {
                     auto it = grid.find(hash(c.x() + di, c.y() + dj, c.z() + dk));
                     if (it == grid.end()) continue;
-                    for (const Vec3& other : it->second)
-                        if ((other - x).squaredNorm() < diameter * diameter) { free = false; break; }
+                    for (const Placed& other : it->second) {
+                        const double reach = other.radius + radius;
+                        if ((other.centre - x).squaredNorm() < reach * reach) { free = false; break; }
+                    }
                 }
         if (!free || (accept && !accept(x, radius))) continue;
-        grid[hash(c.x(), c.y(), c.z())].push_back(x);
-        dem.insert(x, Vec3::Zero(), primaryDiameter);
+        grid[hash(c.x(), c.y(), c.z())].push_back({x, radius});
+        dem.insert(x, Vec3::Zero(), primaryDiameters[placed]);
         ++placed;
     }
     if (placed < count)
-        throw InputError(fmt::format("particles.count: placed only {} of {} parcels of diameter {:.4g} m in the fill "
-                                     "box without overlap; enlarge the box or reduce the count",
-                                     placed, count, diameter));
+        throw InputError(fmt::format("particles.count: placed only {} of {} parcels (diameter up to {:.4g} m) in the "
+                                     "fill box without overlap; enlarge the box or reduce the count",
+                                     placed, count, largest));
     return placed;
 }
 
-std::size_t fillLattice(DemSystem& dem, const FillBox& box, std::size_t count, double primaryDiameter,
+std::size_t fillBox(DemSystem& dem, const FillBox& box, std::size_t count, double primaryDiameter, unsigned seed,
+                    std::size_t attemptsPerParcel, const std::function<bool(const Vec3&, double)>& accept) {
+    const std::vector<double> diameters(count, primaryDiameter);
+    return fillBox(dem, box, diameters, seed, attemptsPerParcel, accept);
+}
+
+std::size_t fillLattice(DemSystem& dem, const FillBox& box, std::span<const double> primaryDiameters,
                         double solidsFraction, unsigned seed, const std::function<bool(const Vec3&, double)>& accept) {
-    const double diameter = dem.settings().coarseGraining.scaleFactor * primaryDiameter;
+    const std::size_t count = primaryDiameters.size();
+    if (count == 0) return 0;
+    const double diameter =
+        dem.settings().coarseGraining.scaleFactor * *std::max_element(primaryDiameters.begin(), primaryDiameters.end());
     const double radius = 0.5 * diameter;
     const double touching = std::numbers::pi / (3.0 * std::numbers::sqrt2);
     if (!(solidsFraction > 0.0 && solidsFraction <= touching))
@@ -100,15 +120,21 @@ std::size_t fillLattice(DemSystem& dem, const FillBox& box, std::size_t count, d
         if (placed + layer.size() > count) std::shuffle(layer.begin(), layer.end(), rng);
         for (const Vec3& site : layer) {
             if (placed == count) break;
-            dem.insert(jittered(site), Vec3::Zero(), primaryDiameter);
+            dem.insert(jittered(site), Vec3::Zero(), primaryDiameters[placed]);
             ++placed;
         }
     }
     if (placed < count)
-        throw InputError(fmt::format("particles.count: the lattice at solids fraction {} holds only {} of {} parcels of "
-                                     "diameter {:.4g} m in the fill region; raise the region's top or the fraction",
+        throw InputError(fmt::format("particles.count: the lattice at solids fraction {} holds only {} of {} parcels "
+                                     "(diameter up to {:.4g} m) in the fill region; raise the region's top or the fraction",
                                      solidsFraction, placed, count, diameter));
     return placed;
+}
+
+std::size_t fillLattice(DemSystem& dem, const FillBox& box, std::size_t count, double primaryDiameter,
+                        double solidsFraction, unsigned seed, const std::function<bool(const Vec3&, double)>& accept) {
+    const std::vector<double> diameters(count, primaryDiameter);
+    return fillLattice(dem, box, diameters, solidsFraction, seed, accept);
 }
 
 } // namespace cgdem::dem

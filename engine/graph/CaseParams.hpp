@@ -60,7 +60,12 @@ struct GasParams {
 
 struct ParticleParams {
     double density = 2500.0;        // primary particle density [kg/m3]
-    double diameter = 0.0;          // primary diameter d0 [m] (monodisperse)
+    double diameter = 0.0;          // primary diameter d0 [m], or the log-normal's d32 / d50 (diameterIs)
+    std::string sizeDistribution = "monodisperse"; // or "log_normal" (engine/dem/SizeDistribution.hpp)
+    std::string diameterIs = "d32";                // log_normal: "d32" or "d50" of the basis
+    std::string distributionBasis = "volume";      // log_normal: "number" or "volume"
+    double geometricStd = 0.0;                     // log_normal: σ_g > 1
+    double sizeCutoff = 3.0;                       // log_normal: truncation at σ_g^(±cutoff) around the median
     long long count = 0;            // number of primary particles represented (or parcels, see countOf)
     std::string countOf = "particles"; // "particles" (divided by l^3) or "parcels"
     std::string fill;               // e.g. "box [x0,y0,z0] [x1,y1,z1]" or "below 0.15"

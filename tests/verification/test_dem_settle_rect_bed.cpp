@@ -9,6 +9,8 @@
 
 #include "DemTestSupport.hpp"
 #include "engine/dem/BedVoidage.hpp"
+#include "engine/dem/CoarseGraining.hpp"
+#include "engine/dem/SizeDistribution.hpp"
 #include "io/CaseRun.hpp"
 #include "io/Config.hpp"
 #include "io/SummaryJson.hpp"
@@ -65,4 +67,45 @@ TEST(SettleRectBed, SmallBedSettlesWithNoParcelLostAndARandomPackingVoidage) {
     EXPECT_LT(voidage, 0.50);
     EXPECT_LT(summary.at("health.max_overlap_rel").get<double>(), 0.02);
     EXPECT_TRUE(fs::exists(out / "parcels_000002.vtp"));
+}
+
+TEST(SettleRectBed, LogNormalBedSettlesWithItsSauterMeanAndTheStepOfItsSmallestParcel) {
+    // The same bed with a log-normal by volume of d32 = 1.52 mm and σ_g = 1.3 (truncated at σ_g^±3): the parcels
+    // carry that Sauter mean, and the automatic DEM step is that of a bed of the smallest parcels alone.
+    const fs::path out = fs::path(CGDEM_TEST_TMP) / "settle_log_normal";
+    fs::remove_all(out);
+    const CaseParams params = io::loadConfig(
+        fs::path(CGDEM_SOURCE_DIR) / "cases/settle_rect_bed",
+        {"particles.count=72900", "particles.fill=box [0, 0, 0] [0.15, 0.15, 0.03]", "particles.size_distribution=log_normal",
+         "particles.geometric_std=1.3", "time.end=0.3", "output.vtk_interval=0"});
+    io::RunOptions options;
+    options.quiet = true;
+    options.threads = 2;
+    options.outDir = out;
+    io::runCase(params, options);
+    const auto summary = io::SummaryJson::read(out / "summary.json");
+    EXPECT_EQ(summary.at("parcels").get<long>(), 2700);
+    EXPECT_EQ(summary.at("conservation.parcels_lost").get<long>(), 0);
+    const double sauter = summary.at("particles.sauter_diameter_m").get<double>();
+    const dem::SizeDistribution sizes = dem::SizeDistribution::fromParams(*params.particles);
+    const double smallest = 3.0 * sizes.smallest();
+    // The step of a monodisperse bed of the smallest primaries (with the case's contact scaling).
+    ParticleParams smallestOnly = *params.particles;
+    smallestOnly.sizeDistribution = "monodisperse";
+    smallestOnly.diameter = sizes.smallest();
+    const double expectedDt =
+        dem::demTimeStep(smallestOnly, dem::resolveCoarseGraining(smallestOnly, params.coarseGraining), params.time).dt;
+    const double voidage = summary.at("bed.settled_voidage").get<double>();
+    std::printf("log-normal bed: d32 %.4f mm, parcels %.3f-%.3f mm, dt %.4g s (smallest-parcel step %.4g s), voidage %.4f, "
+                "max overlap %.4f\n", sauter * 1e3, smallest * 1e3, 3e3 * sizes.largest(),
+                summary.at("time.dt_dem_s").get<double>(), expectedDt, voidage,
+                summary.at("health.max_overlap_rel").get<double>());
+    EXPECT_NEAR(sauter / 1.52e-3, 1.0, 0.03);   // 2 700 draws: the sample d32 scatters by ≈ 0.5 %
+    // The run may shorten the step by a little to fit whole steps into its intervals; a step from the Sauter
+    // mean would be 2.2 times longer.
+    EXPECT_LE(summary.at("time.dt_dem_s").get<double>(), expectedDt * (1.0 + 1e-12));
+    EXPECT_GT(summary.at("time.dt_dem_s").get<double>(), 0.95 * expectedDt);
+    EXPECT_GT(voidage, 0.30);
+    EXPECT_LT(voidage, 0.50);
+    EXPECT_LT(summary.at("health.max_overlap_rel").get<double>(), 0.02);
 }

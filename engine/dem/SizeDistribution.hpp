@@ -1,0 +1,46 @@
+#pragma once
+// The primary-particle size distribution of [particles]: monodisperse, or a truncated log-normal.
+//
+// A log-normal by number with number median d_n and ln σ_g = s is a log-normal by volume (mass) with the
+// same σ_g and median d_n e^{3s²}, and its moments are E[d^k] = d_n^k e^{k²s²/2} (Hatch & Choate 1929), so
+// d32 = E[d³]/E[d²] = d_n e^{2.5 s²}. The distribution is truncated at σ_g^(±cutoff) around the median of
+// the basis it is given in (number or volume); in the number variable z = ln(d/d_n)/s that is z ∈ [a, b] with
+// a = −c + o, b = c + o, o = 0 (number) or 3s (volume), and the truncated moments are
+//   E[d^k] = d_n^k e^{k²s²/2} [Φ(b − ks) − Φ(a − ks)] / [Φ(b) − Φ(a)].
+// The characteristic diameter the user gives (d32, or d50 of the basis) is that of the truncated
+// distribution: d_n follows from it exactly. Every parcel stands for l³ primaries of one diameter, so parcel
+// diameters are drawn by number.
+#include <cstddef>
+#include <vector>
+
+#include "engine/graph/CaseParams.hpp"
+
+namespace cgdem::dem {
+
+class SizeDistribution {
+public:
+    static SizeDistribution monodisperse(double diameter);
+    // characteristic = "d32" | "d50"; basis = "number" | "volume"; geometricStd σ_g > 1; cutoff c > 0.
+    static SizeDistribution logNormal(double diameter, const std::string& characteristic, const std::string& basis,
+                                      double geometricStd, double cutoff);
+    // From [particles] (InputError naming the key for an invalid combination).
+    static SizeDistribution fromParams(const ParticleParams& particles);
+
+    bool isMonodisperse() const { return logStd_ == 0.0; }
+    double numberMedian() const { return numberMedian_; }
+    double smallest() const;   // truncation bounds [m]
+    double largest() const;
+    double moment(int k) const;                 // E[d^k] by number of the truncated distribution [m^k]
+    double sauterDiameter() const { return moment(3) / moment(2); }
+    double medianByNumber() const;
+    double medianByVolume() const;
+    // `count` diameters drawn by number with a seeded generator (deterministic for a seed), largest first.
+    std::vector<double> sample(std::size_t count, unsigned seed) const;
+
+private:
+    double numberMedian_ = 0.0;
+    double logStd_ = 0.0;        // s = ln σ_g
+    double lower_ = 0.0, upper_ = 0.0;   // truncation in z = ln(d / d_n) / s
+};
+
+} // namespace cgdem::dem

@@ -1,0 +1,114 @@
+// The truncated log-normal primary size distribution (engine/dem/SizeDistribution.hpp) against the
+// Hatch–Choate relations of the log-normal (Hatch & Choate 1929) and against its own samples.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <numeric>
+
+#include "engine/dem/SizeDistribution.hpp"
+#include "mesh/InputError.hpp"
+
+using namespace cgdem;
+using namespace cgdem::dem;
+
+namespace {
+double sampleSauter(const std::vector<double>& d) {
+    double cubes = 0.0, squares = 0.0;
+    for (double x : d) { cubes += x * x * x; squares += x * x; }
+    return cubes / squares;
+}
+
+// The diameter below which `weight`-weighted half of the sample lies (weight 0 = by number, 3 = by volume).
+double sampleMedian(std::vector<double> d, int weight) {
+    std::sort(d.begin(), d.end());
+    double total = 0.0;
+    for (double x : d) total += std::pow(x, weight);
+    double running = 0.0;
+    for (double x : d) {
+        running += std::pow(x, weight);
+        if (running >= 0.5 * total) return x;
+    }
+    return d.back();
+}
+
+double normalPdf(double z) { return std::exp(-0.5 * z * z) / std::sqrt(2.0 * std::numbers::pi); }
+} // namespace
+
+TEST(SizeDistribution, UntruncatedMomentsFollowHatchChoate) {
+    const double sigmaG = 1.6, s = std::log(sigmaG);
+    // A cutoff of 10 standard deviations leaves the moments up to k = 3 untouched to far below 1e-9.
+    const SizeDistribution number = SizeDistribution::logNormal(64e-6, "d50", "number", sigmaG, 10.0);
+    EXPECT_NEAR(number.numberMedian(), 64e-6, 1e-18);
+    EXPECT_NEAR(number.sauterDiameter() / number.numberMedian(), std::exp(2.5 * s * s), 1e-9);
+    EXPECT_NEAR(number.medianByVolume() / number.numberMedian(), std::exp(3.0 * s * s), 1e-9);
+    const SizeDistribution volume = SizeDistribution::logNormal(64e-6, "d50", "volume", sigmaG, 10.0);
+    EXPECT_NEAR(volume.medianByVolume(), 64e-6, 1e-15);
+    EXPECT_NEAR(volume.numberMedian(), 64e-6 * std::exp(-3.0 * s * s), 1e-15);
+}
+
+TEST(SizeDistribution, TheGivenDiameterIsThatOfTheTruncatedDistribution) {
+    for (const char* basis : {"number", "volume"}) {
+        const SizeDistribution d32 = SizeDistribution::logNormal(64e-6, "d32", basis, 1.8, 2.0);
+        EXPECT_NEAR(d32.sauterDiameter(), 64e-6, 1e-17) << basis;
+        const SizeDistribution d50 = SizeDistribution::logNormal(64e-6, "d50", basis, 1.8, 2.0);
+        EXPECT_NEAR(std::string(basis) == "number" ? d50.medianByNumber() : d50.medianByVolume(), 64e-6, 1e-15) << basis;
+        // The truncation brackets the median of its basis symmetrically in ln d.
+        const double median = std::string(basis) == "number" ? d50.numberMedian() : d50.numberMedian() * std::exp(3.0 * std::pow(std::log(1.8), 2));
+        EXPECT_NEAR(std::log(d50.largest() / median), 2.0 * std::log(1.8), 1e-12) << basis;
+        EXPECT_NEAR(std::log(median / d50.smallest()), 2.0 * std::log(1.8), 1e-12) << basis;
+    }
+}
+
+TEST(SizeDistribution, SamplesReproduceTheDistribution) {
+    const double sigmaG = 1.5, s = std::log(sigmaG), cutoff = 3.0;
+    const SizeDistribution dist = SizeDistribution::logNormal(64e-6, "d32", "volume", sigmaG, cutoff);
+    const std::vector<double> d = dist.sample(200000, 7);
+    ASSERT_EQ(d.size(), 200000u);
+    EXPECT_TRUE(std::is_sorted(d.begin(), d.end(), std::greater<>())) << "largest first";
+    EXPECT_GE(d.back(), dist.smallest());
+    EXPECT_LE(d.front(), dist.largest());
+    // The sample d32 scatters as the mean of d³ does, relative standard error sqrt((E[d⁶]/E[d³]² − 1)/N) (the
+    // heavy volume tail; about 0.4 % here): four of those.
+    const double standardError = std::sqrt((dist.moment(6) / std::pow(dist.moment(3), 2) - 1.0) / d.size());
+    EXPECT_NEAR(sampleSauter(d) / 64e-6, 1.0, 4.0 * standardError);
+    EXPECT_NEAR(sampleMedian(d, 3) / dist.medianByVolume(), 1.0, 0.01);
+    EXPECT_NEAR(sampleMedian(d, 0) / dist.medianByNumber(), 1.0, 0.01);
+    // The standard deviation of ln d against that of the normal truncated to [a, b] (in units of s).
+    const double a = -cutoff + 3.0 * s, b = cutoff + 3.0 * s;
+    const double mass = 0.5 * (std::erf(b / std::numbers::sqrt2) - std::erf(a / std::numbers::sqrt2));
+    const double mean = (normalPdf(a) - normalPdf(b)) / mass;
+    const double variance = 1.0 + (a * normalPdf(a) - b * normalPdf(b)) / mass - mean * mean;
+    std::vector<double> logs(d.size());
+    std::transform(d.begin(), d.end(), logs.begin(), [&](double x) { return std::log(x / dist.numberMedian()) / s; });
+    const double sampleMean = std::accumulate(logs.begin(), logs.end(), 0.0) / logs.size();
+    double squares = 0.0;
+    for (double z : logs) squares += (z - sampleMean) * (z - sampleMean);
+    EXPECT_NEAR(sampleMean, mean, 0.01);
+    EXPECT_NEAR(std::sqrt(squares / logs.size()), std::sqrt(variance), 0.01);
+    std::printf("sigma_g 1.5, d32 64 um by volume: d_n %.3f um, range %.2f-%.2f um, sample d32 %.3f um, z mean %.4f "
+                "(%.4f), z std %.4f (%.4f)\n",
+                dist.numberMedian() * 1e6, dist.smallest() * 1e6, dist.largest() * 1e6, sampleSauter(d) * 1e6,
+                sampleMean, mean, std::sqrt(squares / logs.size()), std::sqrt(variance));
+    EXPECT_EQ(d, dist.sample(200000, 7)) << "deterministic for a seed";
+}
+
+TEST(SizeDistribution, MonodisperseIsOneDiameter) {
+    const SizeDistribution mono = SizeDistribution::monodisperse(1.52e-3);
+    EXPECT_TRUE(mono.isMonodisperse());
+    EXPECT_EQ(mono.smallest(), 1.52e-3);
+    EXPECT_EQ(mono.largest(), 1.52e-3);
+    EXPECT_DOUBLE_EQ(mono.sauterDiameter(), 1.52e-3);
+    for (double x : mono.sample(10, 1)) EXPECT_EQ(x, 1.52e-3);
+}
+
+TEST(SizeDistribution, RefusesAGeometricStdOfOneOrLessNamingTheKey) {
+    try {
+        (void)SizeDistribution::logNormal(64e-6, "d32", "volume", 1.0, 3.0);
+        FAIL() << "expected an InputError";
+    } catch (const InputError& error) {
+        EXPECT_NE(std::string(error.what()).find("particles.geometric_std"), std::string::npos) << error.what();
+    }
+    EXPECT_THROW((void)SizeDistribution::logNormal(64e-6, "d10", "volume", 1.5, 3.0), InputError);
+}
