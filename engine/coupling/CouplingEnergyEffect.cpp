@@ -1,0 +1,54 @@
+// coupling.energy_budget: the parcels' mechanical energy against the gas's boundary pressure work
+// (EnergyBudget.hpp), once per coupling step; a run whose exchange makes energy stops with exit code 2.
+// The budget starts with the process, so a restarted run checks its own part.
+#include <algorithm>
+#include <cmath>
+#include <memory>
+
+#include <fmt/format.h>
+
+#include "engine/coupling/CouplingSetup.hpp"
+#include "engine/coupling/EnergyBudget.hpp"
+#include "engine/dem/DemSetup.hpp"
+#include "engine/graph/Effect.hpp"
+#include "mesh/InputError.hpp"
+
+namespace cgdem::coupling {
+namespace {
+
+std::vector<graph::Task> makeTasks(const CaseParams& params, graph::SimulationState& state) {
+    dem::DemSystem& dem = dem::demSystemOf(params, state);
+    const mesh::Vec3 gravity = dem.settings().gravity;
+    // Margin: a tenth of the parcels' weight times the domain's extent along gravity.
+    double weight = 0.0;
+    for (double m : dem.parcels.mass) weight += m * gravity.norm();
+    double extent = 0.0;
+    if (gravity.norm() > 0.0 && !state.mesh->points.empty()) {
+        const mesh::Vec3 down = gravity.normalized();
+        double lo = down.dot(state.mesh->points.front()), hi = lo;
+        for (const mesh::Vec3& p : state.mesh->points) { lo = std::min(lo, down.dot(p)); hi = std::max(hi, down.dot(p)); }
+        extent = hi - lo;
+    }
+    auto budget = std::make_shared<EnergyBudget>(0.1 * weight * extent + 0.1 * dem.kineticEnergy() + 1e-12);
+    graph::Task task;
+    task.name = "coupling.energy_budget";
+    task.reads = {"dem.cells", "gas.pressure"};
+    task.writes = {"coupling.energy_budget"};
+    task.body = [&dem, &state, budget, gravity](const graph::StepContext& context) {
+        const gas::GasSolver& gas = gasSolverOf(state);
+        const double power = boundaryPressurePower(*state.mesh, gas.state().pressure, gas.state().flux,
+                                                   gas.settings().density, gravity);
+        const std::string failed = budget->account(parcelMechanicalEnergy(dem.parcels, gravity), power, context.dt);
+        if (!failed.empty())
+            throw InstabilityError(fmt::format("coupling step {} at t = {:.6g} s: {}", context.step, context.time, failed));
+    };
+    return {task};
+}
+
+} // namespace
+
+CGDEM_REGISTER_EFFECT(graph::Effect{"coupling.energy_budget", graph::Phase::Couple,
+                                    "health: the parcels' kinetic + potential energy against the gas's boundary work",
+                                    coupled, makeTasks});
+
+} // namespace cgdem::coupling
