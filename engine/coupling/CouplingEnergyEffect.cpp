@@ -1,4 +1,4 @@
-// coupling.energy_budget: the parcels' mechanical energy against the gas's boundary pressure work
+// coupling.energy_budget: the parcels' mechanical energy against the energy the gas brings in through the boundary
 // (EnergyBudget.hpp), once per coupling step; a run whose exchange makes energy stops with exit code 2.
 // The budget starts with the process, so a restarted run checks its own part.
 #include <algorithm>
@@ -22,11 +22,16 @@ std::vector<graph::Task> makeTasks(const CaseParams& params, graph::SimulationSt
     // Margin: a tenth of the parcels' weight times the domain's extent along gravity.
     double weight = 0.0;
     for (double m : dem.parcels.mass) weight += m * gravity.norm();
+    // The datum of the potential energy: the mesh point farthest along gravity (the lowest one).
     double extent = 0.0;
+    mesh::Vec3 datum = state.mesh->points.empty() ? mesh::Vec3::Zero() : state.mesh->points.front();
     if (gravity.norm() > 0.0 && !state.mesh->points.empty()) {
         const mesh::Vec3 down = gravity.normalized();
-        double lo = down.dot(state.mesh->points.front()), hi = lo;
-        for (const mesh::Vec3& p : state.mesh->points) { lo = std::min(lo, down.dot(p)); hi = std::max(hi, down.dot(p)); }
+        double lo = down.dot(datum), hi = lo;
+        for (const mesh::Vec3& p : state.mesh->points) {
+            lo = std::min(lo, down.dot(p));
+            if (down.dot(p) > hi) { hi = down.dot(p); datum = p; }
+        }
         extent = hi - lo;
     }
     auto budget = std::make_shared<EnergyBudget>(0.1 * weight * extent + 0.1 * dem.kineticEnergy() + 1e-12);
@@ -34,11 +39,11 @@ std::vector<graph::Task> makeTasks(const CaseParams& params, graph::SimulationSt
     task.name = "coupling.energy_budget";
     task.reads = {"dem.cells", "gas.pressure"};
     task.writes = {"coupling.energy_budget"};
-    task.body = [&dem, &state, budget, gravity](const graph::StepContext& context) {
+    task.body = [&dem, &state, budget, gravity, datum](const graph::StepContext& context) {
         const gas::GasSolver& gas = gasSolverOf(state);
-        const double power = boundaryPressurePower(*state.mesh, gas.state().pressure, gas.state().flux,
-                                                   gas.settings().density, gravity);
-        const std::string failed = budget->account(parcelMechanicalEnergy(dem.parcels, gravity), power, context.dt);
+        const double power = boundaryPower(*state.mesh, gas.state().pressure, gas.state().velocity, gas.state().flux,
+                                           gas.settings().density);
+        const std::string failed = budget->account(parcelMechanicalEnergy(dem.parcels, gravity, datum), power, context.dt);
         if (!failed.empty())
             throw InstabilityError(fmt::format("coupling step {} at t = {:.6g} s: {}", context.step, context.time, failed));
     };
@@ -48,7 +53,7 @@ std::vector<graph::Task> makeTasks(const CaseParams& params, graph::SimulationSt
 } // namespace
 
 CGDEM_REGISTER_EFFECT(graph::Effect{"coupling.energy_budget", graph::Phase::Couple,
-                                    "health: the parcels' kinetic + potential energy against the gas's boundary work",
+                                    "health: the parcels' kinetic + potential energy against the gas's boundary energy inflow",
                                     coupled, makeTasks});
 
 } // namespace cgdem::coupling

@@ -6,22 +6,23 @@
 
 namespace cgdem::coupling {
 
-double boundaryPressurePower(const mesh::Mesh& mesh, const gas::ScalarField& pressureRgh, const std::vector<double>& flux,
-                             double gasDensity, const mesh::Vec3& gravity) {
+double boundaryPower(const mesh::Mesh& mesh, const gas::ScalarField& pressureRgh, const gas::VectorField& velocity,
+                     const std::vector<double>& flux, double gasDensity) {
     double power = 0.0;
     const auto first = static_cast<mesh::Index>(mesh.neighbour.size());
     for (mesh::Index f = first; f < mesh.nFaces(); ++f) {
+        if (flux[f] == 0.0) continue;   // walls
         const mesh::Index c = mesh.owner[f];
-        const double p = pressureRgh[c] + gasDensity * gravity.dot(mesh.faceCentres[f]);
-        power -= p * flux[f];
+        const double head = pressureRgh[c] + 0.5 * gasDensity * velocity.row(c).squaredNorm();
+        power -= head * flux[f];
     }
     return power;
 }
 
-double parcelMechanicalEnergy(const dem::ParcelArrays& parcels, const mesh::Vec3& gravity) {
+double parcelMechanicalEnergy(const dem::ParcelArrays& parcels, const mesh::Vec3& gravity, const mesh::Vec3& datum) {
     double energy = 0.0;
     for (std::size_t i = 0; i < parcels.size(); ++i) {
-        energy += parcels.mass[i] * (0.5 * parcels.velocity[i].squaredNorm() - gravity.dot(parcels.position[i]));
+        energy += parcels.mass[i] * (0.5 * parcels.velocity[i].squaredNorm() - gravity.dot(parcels.position[i] - datum));
         if (parcels.rotation) energy += 0.5 * parcels.inertia[i] * parcels.angularVelocity[i].squaredNorm();
     }
     return energy;
@@ -39,7 +40,7 @@ std::string EnergyBudget::account(double parcelEnergy, double boundaryPower, dou
     worstShare_ = std::max(worstShare_, gain_ / allowance);
     if (gain_ <= allowance) return {};
     return fmt::format("the parcels' kinetic + potential energy rose by {:.4g} J since the start, more than twice the "
-                       "{:.4g} J the gas's boundary pressure work supplied plus a {:.3g} J margin (check: energy budget; "
+                       "{:.4g} J the gas brought in through the boundary plus a {:.3g} J margin (check: energy budget; "
                        "the drag exchange makes energy — smooth the voidage, coupling.smoothing = \"cell_clusters\" or "
                        "\"diffusion\", or refine the parcels against the cells)",
                        gain_, supplied_, margin_);

@@ -129,7 +129,11 @@ TEST(CoupledHardCases, FinePowderWithRelaxationTimeFarBelowTheGasStep) {
     // lets an ejected parcel outrun the gas for a step. The bound is the energy check's: twice the free-fall
     // speed plus the interstitial inlet speed, a blow-up exceeds it by orders of magnitude.
     expectStable(w, kMinVoidage, 2.0 * speedBound(0.1, 0.05));
-    EXPECT_EQ(w.parcels, 1000);
+    // Eruptions at the top of the 0.1 m column throw a few parcels out through the outlet depending on the
+    // packing: seeds 1–4 of the insertion leave 1000, 1000, 998 and 1000 parcels (counted exited, none
+    // lost). A blow-up empties the column.
+    EXPECT_GE(w.parcels, 995);
+    EXPECT_EQ(w.inserted - w.exited, w.parcels);
 }
 
 // (f) parcels moving more than one cell per gas step: 2 mm parcels dropped from the top of a column of 4 mm

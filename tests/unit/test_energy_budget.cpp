@@ -30,18 +30,19 @@ struct Duct {
 };
 } // namespace
 
-TEST(EnergyBudget, BoundaryPressureWorkIsTheDropBetweenTheEndCellsTimesTheFlow) {
+TEST(EnergyBudget, BoundaryWorkIsTheHeadDropBetweenTheEndCellsTimesTheFlow) {
     Duct duct;
-    // Linear p_rgh from 1000 Pa at x = 0 to 0 at x = 1: the end cells' centres are at 0.05 and 0.95 m.
-    gas::ScalarField pressure(duct.mesh.cellCentres.size());
-    for (std::size_t c = 0; c < duct.mesh.cellCentres.size(); ++c) pressure[c] = 1000.0 * (1.0 - duct.mesh.cellCentres[c].x());
-    EXPECT_NEAR(boundaryPressurePower(duct.mesh, pressure, duct.flux, 1.2, mesh::Vec3::Zero()), (950.0 - 50.0) * duct.rate,
-                1e-12);
-    // Gas at uniform p_rgh = 0 under gravity along −x: static p = ρ g·x_f is −ρ g at the outlet (x = 1), 0 at
-    // the inlet, so the boundary work is ρ g L Q: the work of lifting the gas through the duct.
+    const auto cells = static_cast<Eigen::Index>(duct.mesh.cellCentres.size());
+    // Linear p_rgh from 1000 Pa at x = 0 to 0 at x = 1 (the end cells' centres are at 0.05 and 0.95 m), gas
+    // at rest in the cells: the work is the pressure drop between the end cells times the flow.
+    gas::ScalarField pressure(cells);
+    for (Eigen::Index c = 0; c < cells; ++c) pressure[c] = 1000.0 * (1.0 - duct.mesh.cellCentres[c].x());
+    gas::VectorField velocity = gas::VectorField::Zero(cells, 3);
+    EXPECT_NEAR(boundaryPower(duct.mesh, pressure, velocity, duct.flux, 1.2), (950.0 - 50.0) * duct.rate, 1e-12);
+    // Uniform p_rgh and a gas that leaves faster than it enters: the kinetic head ½ ρ (u_in² − u_out²) Q.
     pressure.setZero();
-    EXPECT_NEAR(boundaryPressurePower(duct.mesh, pressure, duct.flux, 1.2, mesh::Vec3(-9.81, 0.0, 0.0)),
-                1.2 * 9.81 * 1.0 * duct.rate, 1e-12);
+    for (Eigen::Index c = 0; c < cells; ++c) velocity(c, 0) = duct.mesh.cellCentres[c].x() < 0.5 ? 2.0 : 3.0;
+    EXPECT_NEAR(boundaryPower(duct.mesh, pressure, velocity, duct.flux, 1.2), 0.5 * 1.2 * (4.0 - 9.0) * duct.rate, 1e-12);
 }
 
 TEST(EnergyBudget, ParcelEnergyIsKineticPlusPotential) {
@@ -49,8 +50,8 @@ TEST(EnergyBudget, ParcelEnergyIsKineticPlusPotential) {
     parcels.add(mesh::Vec3(0.0, 0.0, 2.0), mesh::Vec3(3.0, 0.0, 4.0), 0.01, 0.5, 0.01, 1.0, 0, 0);
     parcels.angularVelocity[0] = mesh::Vec3(0.0, 10.0, 0.0);
     const double rotational = 0.5 * parcels.inertia[0] * 100.0;
-    EXPECT_NEAR(parcelMechanicalEnergy(parcels, mesh::Vec3(0.0, 0.0, -9.81)), 0.5 * 0.5 * 25.0 + 0.5 * 9.81 * 2.0 + rotational,
-                1e-12);
+    EXPECT_NEAR(parcelMechanicalEnergy(parcels, mesh::Vec3(0.0, 0.0, -9.81), mesh::Vec3(0.0, 0.0, 0.5)),
+                0.5 * 0.5 * 25.0 + 0.5 * 9.81 * 1.5 + rotational, 1e-12);
 }
 
 TEST(EnergyBudget, TripsOnlyWhenTheGainExceedsTwiceTheSupplyPlusTheMargin) {
