@@ -18,7 +18,8 @@ std::size_t fillBox(DemSystem& dem, const FillBox& box, std::span<const double> 
     const double scale = dem.settings().coarseGraining.scaleFactor;
     const std::size_t count = primaryDiameters.size();
     if (count == 0) return 0;
-    // The draws are those of std::uniform_real_distribution(lower, upper) per axis, u (b − a) + a.
+    // The draws are those of std::uniform_real_distribution(lower, upper) per axis, u (b − a) + a, z first:
+    // the fills (and so the runs) of earlier versions, whose compiler drew the three axes right to left.
     const double largest = scale * *std::max_element(primaryDiameters.begin(), primaryDiameters.end());
     if (!((box.upper - box.lower).array() > largest).all())
         throw InputError(fmt::format("particles.fill: the box is smaller than one parcel of diameter {:.4g} m", largest));
@@ -45,7 +46,7 @@ std::size_t fillBox(DemSystem& dem, const FillBox& box, std::span<const double> 
         const double radius = 0.5 * scale * primaryDiameters[placed];
         const Vec3 lower = box.lower + Vec3::Constant(radius), upper = box.upper - Vec3::Constant(radius);
         Vec3 x;
-        for (int axis = 0; axis < 3; ++axis) x[axis] = unit(rng) * (upper[axis] - lower[axis]) + lower[axis];
+        for (int axis = 2; axis >= 0; --axis) x[axis] = unit(rng) * (upper[axis] - lower[axis]) + lower[axis];
         const Eigen::Vector3i c = cellOf(x);
         bool free = true;
         for (int dk = -1; dk <= 1 && free; ++dk)
