@@ -54,6 +54,7 @@
 #include <vector>
 
 #include "GasTestSupport.hpp"
+#include "WallFlowSupport.hpp"
 #include "engine/gas/RealizableKEpsilon.hpp"
 #include "engine/gas/WallFunctions.hpp"
 
@@ -137,15 +138,7 @@ ChannelResult runChannel(double reynolds, int cellsAcross) {
         if (result.steps > 50 && result.change < 1e-7) break;
     }
     // Least-squares slope of the cell pressures against x over 4 h < x < 18 h (clear of inlet and outlet).
-    const ScalarField p = solver.staticPressure();
-    double sx = 0, sp = 0, sxx = 0, sxp = 0;
-    long n = 0;
-    for (mesh::Index c = 0; c < mesh->nCells(); ++c) {
-        const double x = mesh->cellCentres[c].x();
-        if (x < 4.0 * h || x > 18.0 * h) continue;
-        sx += x; sp += p[c]; sxx += x * x; sxp += x * p[c]; ++n;
-    }
-    const double slope = (n * sxp - sx * sp) / (n * sxx - sx * sx);
+    const double slope = test::pressureSlope(*mesh, solver.staticPressure(), 4.0 * h, 18.0 * h);
     const double tauWall = -h * slope;
     result.skinFriction = tauWall / (0.5 * rho * bulk * bulk);
     const double uTau = std::sqrt(tauWall / rho), nu = mu / rho;
@@ -202,7 +195,7 @@ ConvergedChannel convergedModelChannel(double hPlus, double y0Plus, bool decreas
     };
     // d/dy((1 + nu_t / sigma) dphi/dy) + source - rate phi = 0, phi(y0+) = wallValue, zero flux at h+.
     auto solve = [&](double sigma, const std::vector<double>& source, const std::vector<double>& rate, double wallValue) {
-        std::vector<double> lower(n), diagonal(n), upper(n), rhs(n), x(n);
+        std::vector<double> lower(n), diagonal(n), upper(n), rhs(n);
         for (int i = 0; i < n; ++i) {
             const double width = yf[i + 1] - yf[i];
             const double west = (1.0 + faceNut(i) / sigma) / (yc[i] - (i == 0 ? y0Plus : yc[i - 1]));
@@ -212,14 +205,7 @@ ConvergedChannel convergedModelChannel(double hPlus, double y0Plus, bool decreas
             diagonal[i] = west + east + rate[i] * width;
             rhs[i] = source[i] * width + (i == 0 ? west * wallValue : 0.0);
         }
-        for (int i = 1; i < n; ++i) {   // Thomas algorithm
-            const double m = lower[i] / diagonal[i - 1];
-            diagonal[i] -= m * upper[i - 1];
-            rhs[i] -= m * rhs[i - 1];
-        }
-        x[n - 1] = rhs[n - 1] / diagonal[n - 1];
-        for (int i = n - 2; i >= 0; --i) x[i] = (rhs[i] - upper[i] * x[i + 1]) / diagonal[i];
-        return x;
+        return test::solveTridiagonal(lower, diagonal, upper, rhs);
     };
     double change = 1.0;
     for (int iteration = 0; iteration < 5000 && change > 1e-11; ++iteration) {

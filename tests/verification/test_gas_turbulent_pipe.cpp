@@ -61,6 +61,7 @@
 #include <vector>
 
 #include "GasTestSupport.hpp"
+#include "WallFlowSupport.hpp"
 #include "engine/gas/RealizableKEpsilon.hpp"
 #include "engine/gas/WallFunctions.hpp"
 #include "io/CaseMesh.hpp"
@@ -166,15 +167,7 @@ PipeResult runPipe(double reynolds, double radialCell) {
         if (result.steps > 50 && result.change < 1e-7) break;
     }
     // Least-squares slope of the cell pressures against x over 1 m < x < 4.5 m (clear of inlet and outlet).
-    const ScalarField p = solver.staticPressure();
-    double sx = 0, sp = 0, sxx = 0, sxp = 0;
-    long n = 0;
-    for (mesh::Index c = 0; c < mesh->nCells(); ++c) {
-        const double x = mesh->cellCentres[c].x();
-        if (x < 1.0 || x > 4.5) continue;
-        sx += x; sp += p[c]; sxx += x * x; sxp += x * p[c]; ++n;
-    }
-    const double slope = (n * sxp - sx * sp) / (n * sxx - sx * sx);
+    const double slope = test::pressureSlope(*mesh, solver.staticPressure(), 1.0, 4.5);
     result.frictionFactor = -slope * diameter / (0.5 * rho * bulk * bulk);
     const double tauWall = -slope * diameter / 4.0;   // the axial momentum balance: -dp/dx A = tau_w P
     const double uTau = std::sqrt(tauWall / rho), nu = mu / rho;
@@ -241,7 +234,7 @@ ConvergedPipe convergedModelPipe(double rPlus, double y0Plus, int n = 400) {
     // (1/r) d/dy(r (1 + nu_t / sigma) dphi/dy) + source - rate phi = 0, phi(y0+) = wallValue; the flux
     // vanishes on the axis (r = 0).
     auto solve = [&](double sigma, const std::vector<double>& source, const std::vector<double>& rate, double wallValue) {
-        std::vector<double> lower(n), diagonal(n), upper(n), rhs(n), x(n);
+        std::vector<double> lower(n), diagonal(n), upper(n), rhs(n);
         for (int i = 0; i < n; ++i) {
             const double volume = radius(yc[i]) * (yf[i + 1] - yf[i]);
             const double west = radius(yf[i]) * (1.0 + faceNut(i) / sigma) / (yc[i] - (i == 0 ? y0Plus : yc[i - 1]));
@@ -252,14 +245,7 @@ ConvergedPipe convergedModelPipe(double rPlus, double y0Plus, int n = 400) {
             diagonal[i] = west + east + rate[i] * volume;
             rhs[i] = source[i] * volume + (i == 0 ? west * wallValue : 0.0);
         }
-        for (int i = 1; i < n; ++i) {   // Thomas algorithm
-            const double m = lower[i] / diagonal[i - 1];
-            diagonal[i] -= m * upper[i - 1];
-            rhs[i] -= m * rhs[i - 1];
-        }
-        x[n - 1] = rhs[n - 1] / diagonal[n - 1];
-        for (int i = n - 2; i >= 0; --i) x[i] = (rhs[i] - upper[i] * x[i + 1]) / diagonal[i];
-        return x;
+        return test::solveTridiagonal(lower, diagonal, upper, rhs);
     };
     ConvergedPipe result;
     result.change = 1.0;
