@@ -176,78 +176,20 @@ struct ConvergedChannel {
 };
 
 ConvergedChannel convergedModelChannel(double hPlus, double y0Plus, bool decreasingStress = true, bool sqrtNuE = true) {
-    const double kappa = 0.41, logE = 9.8, cmuWall = 0.09, as = std::sqrt(6.0) * std::cos(std::numbers::pi / 6.0);
-    const int n = 400;
-    std::vector<double> yf(n + 1), yc(n), k(n), e(n), nut(n), strain(n);
-    for (int i = 0; i <= n; ++i) yf[i] = y0Plus * std::pow(hPlus / y0Plus, static_cast<double>(i) / n);
-    for (int i = 0; i < n; ++i) yc[i] = 0.5 * (yf[i] + yf[i + 1]);
-    const double kWall = 1.0 / std::sqrt(cmuWall), eWall = 1.0 / (kappa * y0Plus);
-    for (int i = 0; i < n; ++i) {
-        k[i] = kWall;
-        e[i] = 1.0 / (kappa * yc[i]);
-        nut[i] = cmuWall * k[i] * k[i] / e[i];
-    }
-    auto stress = [&](double y) { return decreasingStress ? 1.0 - y / hPlus : 1.0; };
-    auto faceNut = [&](int i) {   // face i between cells i - 1 and i; face 0 is the wall-cell centre y0+
-        if (i == 0) return kappa * y0Plus;
-        const double w = (yc[i] - yf[i]) / (yc[i] - yc[i - 1]);
-        return w * nut[i - 1] + (1.0 - w) * nut[i];
-    };
-    // d/dy((1 + nu_t / sigma) dphi/dy) + source - rate phi = 0, phi(y0+) = wallValue, zero flux at h+.
-    auto solve = [&](double sigma, const std::vector<double>& source, const std::vector<double>& rate, double wallValue) {
-        std::vector<double> lower(n), diagonal(n), upper(n), rhs(n);
-        for (int i = 0; i < n; ++i) {
-            const double width = yf[i + 1] - yf[i];
-            const double west = (1.0 + faceNut(i) / sigma) / (yc[i] - (i == 0 ? y0Plus : yc[i - 1]));
-            const double east = i == n - 1 ? 0.0 : (1.0 + faceNut(i + 1) / sigma) / (yc[i + 1] - yc[i]);
-            lower[i] = i == 0 ? 0.0 : -west;
-            upper[i] = -east;
-            diagonal[i] = west + east + rate[i] * width;
-            rhs[i] = source[i] * width + (i == 0 ? west * wallValue : 0.0);
-        }
-        return test::solveTridiagonal(lower, diagonal, upper, rhs);
-    };
-    double change = 1.0;
-    for (int iteration = 0; iteration < 5000 && change > 1e-11; ++iteration) {
-        std::vector<double> source(n), rate(n);
-        for (int i = 0; i < n; ++i) {
-            strain[i] = stress(yc[i]) / (1.0 + nut[i]);
-            source[i] = realizable::c1(strain[i] * k[i] / e[i]) * strain[i] * e[i];
-            rate[i] = realizable::kC2 * e[i] / (k[i] + (sqrtNuE ? std::sqrt(e[i]) : 0.0));
-        }
-        const std::vector<double> eNew = solve(realizable::kSigmaDissipation, source, rate, eWall);
-        for (int i = 0; i < n; ++i) {
-            e[i] = 0.7 * e[i] + 0.3 * eNew[i];
-            source[i] = nut[i] * strain[i] * strain[i];
-            rate[i] = e[i] / k[i];
-        }
-        const std::vector<double> kNew = solve(realizable::kSigmaK, source, rate, kWall);
-        change = 0.0;
-        for (int i = 0; i < n; ++i) {
-            k[i] = 0.7 * k[i] + 0.3 * kNew[i];
-            const double viscosity = k[i] * k[i] / e[i] / (realizable::kA0 + as * k[i] * strain[i] / e[i]);
-            change = std::max(change, std::abs(viscosity - nut[i]) / nut[i]);
-            nut[i] = viscosity;
-        }
-    }
-    EXPECT_LT(change, 1e-10) << "the converged model channel did not converge";
+    const auto stress = [&](double y) { return decreasingStress ? 1.0 - y / hPlus : 1.0; };
+    const test::WallLayerProfile profile =
+        test::convergedWallLayer(hPlus, y0Plus, 400, [](double) { return 1.0; }, stress, sqrtNuE);
+    EXPECT_LT(profile.change, 1e-10) << "the converged model channel did not converge";
     ConvergedChannel result;
-    // u+ from the stress, trapezoidal from y0+; the bulk from the law of the wall below y0+.
-    double y = y0Plus, u = std::log(logE * y0Plus) / kappa, slope = stress(y0Plus) / (1.0 + kappa * y0Plus);
-    double integral = 0.0;
-    const int innerSteps = 20000;
-    for (int j = 0; j < innerSteps; ++j) {
-        const double yi = (j + 0.5) * y0Plus / innerSteps;
-        integral += (yi < wall::kYPlusLaminar ? yi : std::log(logE * yi) / kappa) * y0Plus / innerSteps;
-    }
-    for (int i = 0; i < n; ++i) {
-        const double nextSlope = stress(yc[i]) / (1.0 + nut[i]);
-        const double next = u + 0.5 * (slope + nextSlope) * (yc[i] - y);
-        integral += 0.5 * (u + next) * (yc[i] - y);
-        y = yc[i]; u = next; slope = nextSlope;
+    // The bulk: trapezoidal over the cell centres from y0+, the law of the wall below y0+.
+    double y = y0Plus, u = std::log(wall::kLogLawE * y0Plus) / wall::kKappa;
+    double integral = test::innerLayerIntegral(y0Plus, [](double) { return 1.0; });
+    for (std::size_t i = 0; i < profile.y.size(); ++i) {
+        integral += 0.5 * (u + profile.u[i]) * (profile.y[i] - y);
+        y = profile.y[i]; u = profile.u[i];
         if (y < 0.2 * hPlus)
-            result.worstEddyViscosityDeviation =
-                std::max(result.worstEddyViscosityDeviation, std::abs(nut[i] / (kappa * y) - 1.0));
+            result.worstEddyViscosityDeviation = std::max(result.worstEddyViscosityDeviation,
+                                                          std::abs(profile.eddyViscosity[i] / (wall::kKappa * y) - 1.0));
     }
     integral += u * (hPlus - y);
     result.bulkPlus = integral / hPlus;

@@ -213,77 +213,17 @@ struct ConvergedPipe {
 };
 
 ConvergedPipe convergedModelPipe(double rPlus, double y0Plus, int n = 400) {
-    const double kappa = wall::kKappa, logE = wall::kLogLawE, cmuWall = wall::kEquilibriumCmu;
-    const double as = std::sqrt(6.0) * std::cos(std::numbers::pi / 6.0);
-    std::vector<double> yf(n + 1), yc(n), k(n), e(n), nut(n), strain(n);
-    for (int i = 0; i <= n; ++i) yf[i] = y0Plus * std::pow(rPlus / y0Plus, static_cast<double>(i) / n);
-    for (int i = 0; i < n; ++i) yc[i] = 0.5 * (yf[i] + yf[i + 1]);
-    auto radius = [rPlus](double y) { return rPlus - y; };
-    const double kWall = 1.0 / std::sqrt(cmuWall), eWall = 1.0 / (kappa * y0Plus);
-    for (int i = 0; i < n; ++i) {
-        k[i] = kWall;
-        e[i] = 1.0 / (kappa * yc[i]);
-        nut[i] = cmuWall * k[i] * k[i] / e[i];
-    }
-    auto stress = [&](double y) { return 1.0 - y / rPlus; };
-    auto faceNut = [&](int i) {   // face i between cells i - 1 and i; face 0 is the wall-cell centre y0+
-        if (i == 0) return kappa * y0Plus;
-        const double w = (yc[i] - yf[i]) / (yc[i] - yc[i - 1]);
-        return w * nut[i - 1] + (1.0 - w) * nut[i];
-    };
-    // (1/r) d/dy(r (1 + nu_t / sigma) dphi/dy) + source - rate phi = 0, phi(y0+) = wallValue; the flux
-    // vanishes on the axis (r = 0).
-    auto solve = [&](double sigma, const std::vector<double>& source, const std::vector<double>& rate, double wallValue) {
-        std::vector<double> lower(n), diagonal(n), upper(n), rhs(n);
-        for (int i = 0; i < n; ++i) {
-            const double volume = radius(yc[i]) * (yf[i + 1] - yf[i]);
-            const double west = radius(yf[i]) * (1.0 + faceNut(i) / sigma) / (yc[i] - (i == 0 ? y0Plus : yc[i - 1]));
-            const double east =
-                i == n - 1 ? 0.0 : radius(yf[i + 1]) * (1.0 + faceNut(i + 1) / sigma) / (yc[i + 1] - yc[i]);
-            lower[i] = i == 0 ? 0.0 : -west;
-            upper[i] = -east;
-            diagonal[i] = west + east + rate[i] * volume;
-            rhs[i] = source[i] * volume + (i == 0 ? west * wallValue : 0.0);
-        }
-        return test::solveTridiagonal(lower, diagonal, upper, rhs);
-    };
+    const auto radius = [rPlus](double y) { return rPlus - y; };
+    const test::WallLayerProfile profile =
+        test::convergedWallLayer(rPlus, y0Plus, n, radius, [rPlus](double y) { return 1.0 - y / rPlus; });
     ConvergedPipe result;
-    result.change = 1.0;
-    for (int iteration = 0; iteration < 5000 && result.change > 1e-11; ++iteration) {
-        std::vector<double> source(n), rate(n);
-        for (int i = 0; i < n; ++i) {
-            strain[i] = stress(yc[i]) / (1.0 + nut[i]);
-            source[i] = realizable::c1(strain[i] * k[i] / e[i]) * strain[i] * e[i];
-            rate[i] = realizable::kC2 * e[i] / (k[i] + std::sqrt(e[i]));
-        }
-        const std::vector<double> eNew = solve(realizable::kSigmaDissipation, source, rate, eWall);
-        for (int i = 0; i < n; ++i) {
-            e[i] = 0.7 * e[i] + 0.3 * eNew[i];
-            source[i] = nut[i] * strain[i] * strain[i];
-            rate[i] = e[i] / k[i];
-        }
-        const std::vector<double> kNew = solve(realizable::kSigmaK, source, rate, kWall);
-        result.change = 0.0;
-        for (int i = 0; i < n; ++i) {
-            k[i] = 0.7 * k[i] + 0.3 * kNew[i];
-            const double viscosity = k[i] * k[i] / e[i] / (realizable::kA0 + as * k[i] * strain[i] / e[i]);
-            result.change = std::max(result.change, std::abs(viscosity - nut[i]) / nut[i]);
-            nut[i] = viscosity;
-        }
-    }
-    // u+ from the stress, trapezoidal from y0+, weighted by r+; the law of the wall below y0+.
-    double y = y0Plus, u = std::log(logE * y0Plus) / kappa, slope = stress(y0Plus) / (1.0 + kappa * y0Plus);
-    double integral = 0.0;
-    const int innerSteps = 20000;
-    for (int j = 0; j < innerSteps; ++j) {
-        const double yi = (j + 0.5) * y0Plus / innerSteps;
-        integral += (yi < wall::kYPlusLaminar ? yi : std::log(logE * yi) / kappa) * radius(yi) * y0Plus / innerSteps;
-    }
-    for (int i = 0; i < n; ++i) {
-        const double nextSlope = stress(yc[i]) / (1.0 + nut[i]);
-        const double next = u + 0.5 * (slope + nextSlope) * (yc[i] - y);
-        integral += 0.5 * (u * radius(y) + next * radius(yc[i])) * (yc[i] - y);
-        y = yc[i]; u = next; slope = nextSlope;
+    result.change = profile.change;
+    // The bulk: trapezoidal in u+ r+ over the cell centres from y0+, the law of the wall below y0+.
+    double y = y0Plus, u = std::log(wall::kLogLawE * y0Plus) / wall::kKappa;
+    double integral = test::innerLayerIntegral(y0Plus, radius);
+    for (std::size_t i = 0; i < profile.y.size(); ++i) {
+        integral += 0.5 * (u * radius(y) + profile.u[i] * radius(profile.y[i])) * (profile.y[i] - y);
+        y = profile.y[i]; u = profile.u[i];
     }
     integral += u * 0.5 * radius(y) * radius(y);   // the axis cell: u flat over the last half cell
     result.bulkPlus = 2.0 * integral / (rPlus * rPlus);
