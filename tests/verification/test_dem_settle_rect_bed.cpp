@@ -38,19 +38,25 @@ TEST(SettleRectBed, BedVoidageOfACubicLatticeIsOneMinusPiOverSix) {
     EXPECT_NEAR(dem::meshVolumeBelow(*box.mesh, 0.0123), n * d * n * d * 0.0123, 1e-15);
 }
 
-TEST(SettleRectBed, SmallBedSettlesWithNoParcelLostAndARandomPackingVoidage) {
-    // 2 700 parcels (72 900 primary particles at l = 3): about three parcel layers over the 150 x 150 mm floor.
-    const fs::path out = fs::path(CGDEM_TEST_TMP) / "settle";
+namespace {
+// cases/settle_rect_bed with the overrides, run into a fresh `out` on 2 threads; its summary.json.
+io::SummaryJson runSettle(const fs::path& out, const std::vector<std::string>& overrides) {
     fs::remove_all(out);
-    const CaseParams params = io::loadConfig(fs::path(CGDEM_SOURCE_DIR) / "cases/settle_rect_bed",
-                                             {"particles.count=72900", "particles.fill=box [0, 0, 0] [0.15, 0.15, 0.025]",
-                                              "time.end=0.3", "output.vtk_interval=0.15"});
+    const CaseParams params = io::loadConfig(fs::path(CGDEM_SOURCE_DIR) / "cases/settle_rect_bed", overrides);
     io::RunOptions options;
     options.quiet = true;
     options.threads = 2;
     options.outDir = out;
     io::runCase(params, options);
-    const auto summary = io::SummaryJson::read(out / "summary.json");
+    return io::SummaryJson::read(out / "summary.json");
+}
+} // namespace
+
+TEST(SettleRectBed, SmallBedSettlesWithNoParcelLostAndARandomPackingVoidage) {
+    // 2 700 parcels (72 900 primary particles at l = 3): about three parcel layers over the 150 x 150 mm floor.
+    const fs::path out = fs::path(CGDEM_TEST_TMP) / "settle";
+    const auto summary = runSettle(out, {"particles.count=72900", "particles.fill=box [0, 0, 0] [0.15, 0.15, 0.025]",
+                                         "time.end=0.3", "output.vtk_interval=0.15"});
     EXPECT_EQ(summary.at("parcels").get<long>(), 2700);
     EXPECT_EQ(summary.at("conservation.parcels_lost").get<long>(), 0);
     EXPECT_EQ(summary.at("conservation.parcels_inserted").get<long>(), 2700);
@@ -72,18 +78,11 @@ TEST(SettleRectBed, SmallBedSettlesWithNoParcelLostAndARandomPackingVoidage) {
 TEST(SettleRectBed, LogNormalBedSettlesWithItsSauterMeanAndTheStepOfItsSmallestParcel) {
     // The same bed with a log-normal by volume of d32 = 1.52 mm and σ_g = 1.3 (truncated at σ_g^±3): the parcels
     // carry that Sauter mean, and the automatic DEM step is that of a bed of the smallest parcels alone.
-    const fs::path out = fs::path(CGDEM_TEST_TMP) / "settle_log_normal";
-    fs::remove_all(out);
-    const CaseParams params = io::loadConfig(
-        fs::path(CGDEM_SOURCE_DIR) / "cases/settle_rect_bed",
-        {"particles.count=72900", "particles.fill=box [0, 0, 0] [0.15, 0.15, 0.03]", "particles.size_distribution=log_normal",
-         "particles.geometric_std=1.3", "time.end=0.3", "output.vtk_interval=0"});
-    io::RunOptions options;
-    options.quiet = true;
-    options.threads = 2;
-    options.outDir = out;
-    io::runCase(params, options);
-    const auto summary = io::SummaryJson::read(out / "summary.json");
+    const std::vector<std::string> overrides{"particles.count=72900", "particles.fill=box [0, 0, 0] [0.15, 0.15, 0.03]",
+                                             "particles.size_distribution=log_normal", "particles.geometric_std=1.3",
+                                             "time.end=0.3", "output.vtk_interval=0"};
+    const auto summary = runSettle(fs::path(CGDEM_TEST_TMP) / "settle_log_normal", overrides);
+    const CaseParams params = io::loadConfig(fs::path(CGDEM_SOURCE_DIR) / "cases/settle_rect_bed", overrides);
     EXPECT_EQ(summary.at("parcels").get<long>(), 2700);
     EXPECT_EQ(summary.at("conservation.parcels_lost").get<long>(), 0);
     const double sauter = summary.at("particles.sauter_diameter_m").get<double>();
