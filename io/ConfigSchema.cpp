@@ -230,6 +230,10 @@ std::vector<SectionSchema> buildSchema() {
          key("gas_velocity_at_parcel", VT::String, std::string("cell"), oneOf({"cell", "gradient"}), "",
              "Gas velocity the drag sees at a parcel: its cell value, or reconstructed with the cell gradient "
              "(clipped to the neighbour range)."),
+         key("voidage_rate", VT::String, std::string("positions"), oneOf({"positions", "solids_flux"}), "",
+             "d(voidage)/dt of the gas continuity: the change of the voidage from the parcels' positions between "
+             "steps, or the divergence of the parcels' volume flux (no displacement pulse when a parcel crosses a "
+             "face; for parcels that are a sizeable fraction of a cell)."),
          key("cluster_size", VT::Float, 0.0, nonNegative(), "m",
              "cell_clusters: cluster edge length; 0 = use cluster_cells.", clusters),
          key("cluster_cells", VT::Integer, 8LL, range(atLeast(1.0), atMost(std::numeric_limits<int>::max())), "", "cell_clusters: cells per cluster.", clusters),

@@ -68,6 +68,8 @@ void giveVoidageToGas(const CouplingSystem& coupling, gas::GasSolver& solver, bo
     gas::GasState& gas = solver.state();
     const auto& eps = coupling.voidage();
     for (std::size_t c = 0; c < eps.size(); ++c) gas.voidage[static_cast<long>(c)] = eps[c];
+    const auto& rate = coupling.voidageRate();
+    if (!rate.empty()) gas.voidageRate = Eigen::Map<const gas::ScalarField>(rate.data(), static_cast<long>(rate.size()));
     if (firstStep) {
         gas.voidageOld = gas.voidage;
         gas.voidageOldOld = gas.voidage;

@@ -7,6 +7,7 @@
 
 #include "engine/coupling/ClusterSmoothing.hpp"
 #include "engine/coupling/ParcelDrag.hpp"
+#include "engine/coupling/SolidsFluxRate.hpp"
 #include "mesh/InputError.hpp"
 
 namespace cgdem::coupling {
@@ -27,6 +28,9 @@ CouplingSettings CouplingSettings::fromParams(const CaseParams& params) {
     if (c.gasVelocityAtParcel == "cell") s.gasVelocityAtParcel = GasVelocityAtParcel::Cell;
     else if (c.gasVelocityAtParcel == "gradient") s.gasVelocityAtParcel = GasVelocityAtParcel::Gradient;
     else throw InputError("coupling.gas_velocity_at_parcel: unknown value '" + c.gasVelocityAtParcel + "'; valid: cell, gradient");
+    if (c.voidageRate == "positions") s.voidageRate = VoidageRate::Positions;
+    else if (c.voidageRate == "solids_flux") s.voidageRate = VoidageRate::SolidsFlux;
+    else throw InputError("coupling.voidage_rate: unknown value '" + c.voidageRate + "'; valid: positions, solids_flux");
     if (!(c.minVoidage > 0.0 && c.minVoidage < 1.0)) throw InputError("coupling.min_voidage: expected a value in (0, 1)");
     s.minVoidage = c.minVoidage;
     if (params.gas) {
@@ -62,11 +66,17 @@ void CouplingSystem::mapVoidage(const dem::ParcelArrays& parcels) {
     SolidsMapping mapping = mapSolids(*mesh_, locator_, volumes, settings_.voidage, settings_.minVoidage);
     solids_ = std::move(mapping.solids);
     spreadCells_ = mapping.spreadCells;
+    if (settings_.voidageRate == VoidageRate::SolidsFlux)
+        voidageRate_ = voidageVolumeRate(*mesh_, cellSolidsFlux(solids_.size(), parcels));
 }
 
 void CouplingSystem::smooth() {
     if (clusters_) smoothOverClusters(*clusters_, mesh_->cellVolumes, solids_);
     if (diffusion_) diffusion_->smooth(solids_);
+    // The same linear, volume-conserving operator on the rate: the gas sees the displacement of the
+    // smoothed solids.
+    if (!voidageRate_.empty() && clusters_) smoothOverClusters(*clusters_, mesh_->cellVolumes, voidageRate_);
+    if (!voidageRate_.empty() && diffusion_) diffusion_->smooth(voidageRate_);
 }
 
 void CouplingSystem::finishVoidage() {
@@ -74,6 +84,7 @@ void CouplingSystem::finishVoidage() {
     for (double e : voidage_) minVoidageSeen_ = std::min(minVoidageSeen_, e);
     clampedCells_ = clampVoidage(voidage_, settings_.minVoidage);
     clampedTotal_ += clampedCells_;
+    for (std::size_t c = 0; c < voidageRate_.size(); ++c) voidageRate_[c] /= mesh_->cellVolumes[c];
 }
 
 double CouplingSystem::parcelCoefficientAt(double eps, double slip, double d0, double l, double hd) const {

@@ -31,6 +31,9 @@ enum class Smoothing { None, CellClusters, Diffusion };
 // The gas velocity the drag sees at a parcel: its cell's value, or reconstructed from the cell gradient
 // (GasVelocityReconstruction.hpp).
 enum class GasVelocityAtParcel { Cell, Gradient };
+// d(ε)/dt of the gas continuity: from the voidage of successive steps, or from the parcels' volume flux
+// (SolidsFluxRate.hpp).
+enum class VoidageRate { Positions, SolidsFlux };
 
 struct CouplingSettings {
     std::string drag = "gidaspow";
@@ -38,6 +41,7 @@ struct CouplingSettings {
     VoidageModel voidage = VoidageModel::Centroid;
     Smoothing smoothing = Smoothing::None;
     GasVelocityAtParcel gasVelocityAtParcel = GasVelocityAtParcel::Cell;
+    VoidageRate voidageRate = VoidageRate::Positions;
     mesh::ClusterTarget clusterTarget = mesh::ClusterCellCount{8};
     double bandwidth = 0.0;            // diffusion [m]
     double minVoidage = 0.35;
@@ -69,8 +73,8 @@ public:
     const mesh::Mesh& mesh() const { return *mesh_; }
 
     // --- voidage
-    void mapVoidage(const dem::ParcelArrays& parcels);
-    void smooth();            // no-op for Smoothing::None
+    void mapVoidage(const dem::ParcelArrays& parcels);   // and the solids-flux rate (VoidageRate::SolidsFlux)
+    void smooth();            // no-op for Smoothing::None; smooths the solids-flux rate with the solids
     void finishVoidage();     // ε = 1 − S/V, clamped at ε_min
     // --- gas velocity at the parcels (GasVelocityAtParcel::Gradient only; a no-op otherwise): reconstructs
     // u at every located parcel's position from the current gas velocity. correct() and computeDrag() use
@@ -98,6 +102,8 @@ public:
     // --- results
     const std::vector<double>& solids() const { return solids_; }                  // S_k before clamping [m³]
     const std::vector<double>& voidage() const { return voidage_; }                // ε_k as used
+    // ∂ε_k/∂t from the parcels' volume flux [1/s]; empty unless VoidageRate::SolidsFlux.
+    const std::vector<double>& voidageRate() const { return voidageRate_; }
     const std::vector<double>& exchangeCoefficient() const { return cellCoefficient_; }   // K_k [kg/(m³ s)]
     const std::vector<Vec3>& exchangeSource() const { return cellSource_; }               // S_k [N/m³]
     const std::vector<Vec3>& dragForce() const { return dragForce_; }             // per parcel [N]
@@ -143,6 +149,7 @@ private:
     std::unique_ptr<GasVelocityReconstruction> reconstruction_;   // only with GasVelocityAtParcel::Gradient
     std::vector<Vec3> reconstructedGasVelocity_;                  // per parcel, from reconstructGasVelocity
     std::vector<double> solids_, voidage_, cellCoefficient_;
+    std::vector<double> voidageRate_;   // V_k ∂ε_k/∂t [m³/s] until finishVoidage, then ∂ε_k/∂t [1/s]
     std::vector<Vec3> cellSource_;
     std::vector<double> correction_, parcelCoefficient_, subStepCoefficient_;
     std::vector<Vec3> dragForce_, pressureForce_, gasSource_, parcelGasVelocity_;

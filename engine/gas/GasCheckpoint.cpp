@@ -1,7 +1,8 @@
 // The gas solver's checkpoint section: the state of every time level the next step reads (u, p_rgh,
 // face fluxes and voidage at n+1, n, n-1, the face voidage, the exchange fields of the coupling, the
-// boundary values) and the fixed-flux boundary pressure, which the first momentum solve of the next step
-// reads through the pressure gradient. Matrices, gradients and imbalances are rebuilt from these.
+// boundary values), the fixed-flux boundary pressure, which the first momentum solve of the next step
+// reads through the pressure gradient, and the solids-flux voidage rate when the coupling gives one.
+// Matrices, gradients and imbalances are rebuilt from these.
 #include <algorithm>
 #include <cstdint>
 #include <istream>
@@ -59,6 +60,7 @@ void GasSolver::saveCheckpoint(std::ostream& out) const {
     writeMatrix(out, s.boundaryVelocity);
     ck::write<std::int64_t>(out, s.steps);
     ck::writeVector(out, boundaryPressure_);
+    writeMatrix(out, s.voidageRate);
 }
 
 void GasSolver::loadCheckpoint(std::istream& in) {
@@ -80,6 +82,12 @@ void GasSolver::loadCheckpoint(std::istream& in) {
     readMatrix(in, s.boundaryVelocity, "boundary_velocity");
     s.steps = static_cast<long>(ck::read<std::int64_t>(in));
     readVector(in, boundaryPressure_, "boundary_pressure");
+    // Empty unless the coupling gives the solids-flux rate.
+    const std::vector<double> rate = ck::readVector<double>(in);
+    if (!rate.empty() && static_cast<long>(rate.size()) != static_cast<long>(s.voidage.size()))
+        throw std::runtime_error("gas checkpoint: field 'voidage_rate' has " + std::to_string(rate.size()) +
+                                 " values, the mesh needs 0 or " + std::to_string(s.voidage.size()));
+    s.voidageRate = Eigen::Map<const ScalarField>(rate.data(), static_cast<long>(rate.size()));
 }
 
 } // namespace cgdem::gas

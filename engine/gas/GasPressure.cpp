@@ -138,9 +138,7 @@ void GasSolver::correctPressure(double dt, const TimeWeights& weights, GasStepRe
                     pressureGradient_.faceCorrection(static_cast<mesh::Index>(f), pressureGradientValues_, pressureHessian_);
         });
         parallelFor(nCells, [&](std::int64_t c) {
-            double sum = -m.cellVolumes[c] *
-                         (weights.current * state_.voidage[c] - weights.old * state_.voidageOld[c] +
-                          weights.oldOld * state_.voidageOldOld[c]) / dt;
+            double sum = -m.cellVolumes[c] * voidageRateAt(static_cast<mesh::Index>(c), dt, weights);
             for (mesh::Index k = m.cellFaceOffsets[c]; k < m.cellFaceOffsets[c + 1]; ++k) {
                 const mesh::Index f = m.cellFaces[k];
                 if (m.isInternal(f)) {

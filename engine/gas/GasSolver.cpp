@@ -211,9 +211,7 @@ GasStepReport GasSolver::advance(double dt) {
     const double boundaryFlow =
         deterministicSum(m.nBoundaryFaces(), [&](std::int64_t b) { return std::abs(state_.flux[m.nInternalFaces + b]); });
     const double displacedFlow = deterministicSum(m.nCells(), [&](std::int64_t c) {
-        return m.cellVolumes[c] *
-               std::abs(weights.current * state_.voidage[c] - weights.old * state_.voidageOld[c] + weights.oldOld * state_.voidageOldOld[c]) /
-               dt;
+        return m.cellVolumes[c] * std::abs(voidageRateAt(static_cast<mesh::Index>(c), dt, weights));
     });
     const double domainFlow = deterministicSum(m.nCells(), [&](std::int64_t c) { return m.cellVolumes[c]; }) / dt;
     const double scale = boundaryFlow + displacedFlow + 1e-5 * domainFlow;
@@ -225,12 +223,16 @@ GasStepReport GasSolver::advance(double dt) {
     return report;
 }
 
+double GasSolver::voidageRateAt(mesh::Index c, double dt, const TimeWeights& w) const {
+    if (state_.voidageRate.size() > 0) return state_.voidageRate[c];
+    return (w.current * state_.voidage[c] - w.old * state_.voidageOld[c] + w.oldOld * state_.voidageOldOld[c]) / dt;
+}
+
 ScalarField GasSolver::computeImbalance(double dt, const TimeWeights& w) const {
     const mesh::Mesh& m = *mesh_;
     ScalarField imbalance(m.nCells());
     parallelFor(m.nCells(), [&](std::int64_t c) {
-        double sum = m.cellVolumes[c] *
-                     (w.current * state_.voidage[c] - w.old * state_.voidageOld[c] + w.oldOld * state_.voidageOldOld[c]) / dt;
+        double sum = m.cellVolumes[c] * voidageRateAt(static_cast<mesh::Index>(c), dt, w);
         for (mesh::Index k = m.cellFaceOffsets[c]; k < m.cellFaceOffsets[c + 1]; ++k) {
             const mesh::Index f = m.cellFaces[k];
             sum += m.owner[f] == c ? state_.flux[f] : -state_.flux[f];

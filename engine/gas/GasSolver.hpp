@@ -89,6 +89,8 @@ private:
     void correctPressure(double dt, const TimeWeights& weights, GasStepReport& report);
     void computeVelocityGradients();
     ScalarField computeImbalance(double dt, const TimeWeights& weights) const;
+    // d(eps)/dt of cell c over this step: the coupling's solids-flux rate if given, else the time levels'.
+    double voidageRateAt(mesh::Index c, double dt, const TimeWeights& weights) const;
 
     std::shared_ptr<const mesh::Mesh> mesh_;
     GasSettings settings_;

@@ -17,6 +17,9 @@ struct GasState {
     std::vector<double> flux, fluxOld, fluxOldOld;       // superficial face flux eps_f u_f . S_f [m3/s]
     ScalarField voidage, voidageOld, voidageOldOld;      // eps at n+1, n, n-1
     std::vector<double> faceVoidage;                     // eps on every face
+    // d(eps)/dt per cell [1/s] for the continuity equation, given by the coupling from the parcels' volume
+    // flux (coupling.voidage_rate = "solids_flux"); empty: the time levels' difference of `voidage`.
+    ScalarField voidageRate;
     bool faceVoidageGiven = false;                       // true: faceVoidage is prescribed, not interpolated
     ScalarField exchangeCoefficient;                     // K: -K u^{n+1} in the momentum equation [kg/(m3 s)]
     VectorField exchangeSource;                          // explicit momentum source S [N/m3]

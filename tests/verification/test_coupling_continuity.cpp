@@ -1,12 +1,14 @@
 // Gas continuity in coupled runs (VALIDATION.md §2 "continuity per step ≤ 1e-8 relative", with the
 // voidage the coupling delivers): parcels falling in a box closed at the bottom (no net boundary flux:
-// the gas only fills the volume the parcels leave, through the outlet) and parcels in an inflow. The
-// worst step's |Σ cell imbalance| relative to the volume flow the step moves (boundary flux plus the
-// displaced volume V |dε/dt|) is what summary.json reports as conservation.gas_mass_imbalance_rel.
+// the gas only fills the volume the parcels leave, through the outlet) and parcels in an inflow, with
+// either voidage rate. The worst step's |Σ cell imbalance| relative to the volume flow the step moves
+// (boundary flux plus the displaced volume V |dε/dt|) is what summary.json reports as
+// conservation.gas_mass_imbalance_rel.
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
+#include <tuple>
 
 #include "engine/graph/Simulation.hpp"
 #include "io/CaseMesh.hpp"
@@ -15,7 +17,7 @@
 using namespace cgdem;
 
 namespace {
-std::filesystem::path writeCase(const std::string& name, const std::string& inlet) {
+std::filesystem::path writeCase(const std::string& name, const std::string& inlet, const std::string& coupling) {
     const auto folder = std::filesystem::path(CGDEM_TEST_TMP) / name;
     std::filesystem::create_directories(folder);
     std::ofstream(folder / "case.toml") << "[mesh]\nfile = \"" << CGDEM_SOURCE_DIR << "/cases/demo/demo.geo\"\n"
@@ -25,15 +27,20 @@ std::filesystem::path writeCase(const std::string& name, const std::string& inle
         << "[gas]\ndt = 5e-4\n\n"
         << "[particles]\ndensity = 2523\ndiameter = 0.003\ncount = 600\ncount_of = \"parcels\"\n"
         << "fill = \"box [0.002,0.002,0.002] [0.048,0.048,0.06]\"\nrestitution = 0.9\nyoungs_modulus = 1e6\n\n"
-        << "[coupling]\ndrag = \"gidaspow\"\n\n[time]\nend = 0.03\n";
+        << "[coupling]\ndrag = \"gidaspow\"\n" << coupling << "\n[time]\nend = 0.03\n";
     return folder;
 }
 } // namespace
 
 TEST(CouplingContinuity, PerStepRelativeImbalanceOfCoupledRuns) {
-    for (const auto& [name, inlet] : {std::pair<std::string, std::string>{"closed", "type = \"wall\"\n"},
-                                      {"inflow", "type = \"velocity_inlet\"\nnormal_velocity = 1.0\n"}}) {
-        const CaseParams params = io::loadConfig(writeCase(name, inlet) / "case.toml");
+    // Both voidage rates: the change of the positions' voidage and the divergence of the parcels' volume
+    // flux (engine/coupling/SolidsFluxRate.hpp); the gas must satisfy either exactly.
+    for (const auto& [name, inlet, rate] :
+         {std::tuple<std::string, std::string, std::string>{"closed", "type = \"wall\"\n", "positions"},
+          {"inflow", "type = \"velocity_inlet\"\nnormal_velocity = 1.0\n", "positions"},
+          {"closed_flux", "type = \"wall\"\n", "solids_flux"},
+          {"inflow_flux", "type = \"velocity_inlet\"\nnormal_velocity = 1.0\n", "solids_flux"}}) {
+        const CaseParams params = io::loadConfig(writeCase(name, inlet, "voidage_rate = \"" + rate + "\"\n") / "case.toml");
         graph::Simulation sim(params, io::loadCaseMesh(params));
         sim.run(params.time.end);
         const double worst = sim.state().summaryValues.at("conservation.gas_mass_imbalance_rel")();

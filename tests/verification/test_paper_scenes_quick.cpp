@@ -126,21 +126,49 @@ TEST(PaperScenesQuick, RectBedPressureDropCarriesTheBed) {
 // so the bed is suspended within the first 0.1 s); the total drop (0 to the top) within 5 % of the
 // expected. This is the fine-powder case that used to blow up in the first gas step (implicit drag per
 // DEM sub-step, full-K gas linearisation and flux-reconstructed gas velocity fixed it). ≈ 1 min on one core.
-TEST(PaperScenesQuick, PsriTotalPressureDropCarriesTheBed) {
-    const SceneRun run = runScene("psri_semicircular",
-                                  "--set mesh.size=0.03 --set coarse_graining.scale_factor=150 --set coarse_graining.contact_scaling=l2 "
-                                  "--set particles.count=11300 --set \"particles.fill=below 0.6\" --set particles.youngs_modulus=1e6 "
-                                  "--set gas.dt=4e-4 --set gas.pressure_tolerance=1e-8 --set time.end=0.4 --set output.statistics_from=0.2 "
-                                  "--set output.vtk_interval=0 --set output.probe_interval=0");
-    expectStable(run);
+namespace {
+// The quick psri scene (cases/psri_semicircular/README.md, "Quick version") with extra overrides.
+SceneRun runPsriQuick(const std::string& extra) {
+    return runScene("psri_semicircular",
+                    "--set mesh.size=0.03 --set coarse_graining.scale_factor=150 --set coarse_graining.contact_scaling=l2 "
+                    "--set particles.count=11300 --set \"particles.fill=below 0.6\" --set particles.youngs_modulus=1e6 "
+                    "--set gas.dt=4e-4 --set gas.pressure_tolerance=1e-8 --set time.end=0.4 --set output.statistics_from=0.2 "
+                    "--set output.vtk_interval=0 --set output.probe_interval=0 " + extra);
+}
+
+// W/A of the quick psri bed, corrected as expectedDrop does.
+double psriExpectedDrop(const SceneRun& run) {
     // The section: the larger part of the circle of radius R cut by the flat wall at distance c from
     // its centre (cases/psri_semicircular/psri.geo).
     const double halfWidth = 0.2858 / 2, depth = 0.1517;
     const double radius = (depth + halfWidth * halfWidth / depth) / 2, offset = depth - radius;
     const double area = M_PI * radius * radius - (radius * radius * std::acos(offset / radius) - offset * std::sqrt(radius * radius - offset * offset));
-    const double expected = expectedDrop(run.summary, 64e-6, 1200.0, 1.184, area);
+    return expectedDrop(run.summary, 64e-6, 1200.0, 1.184, area);
+}
+} // namespace
+
+TEST(PaperScenesQuick, PsriTotalPressureDropCarriesTheBed) {
+    const SceneRun run = runPsriQuick("");
+    expectStable(run);
+    const double expected = psriExpectedDrop(run);
     const double drop = run.summary.at("pressure").at("total").at("mean_pa").get<double>();
-    std::printf("psri quick: total drop %.1f Pa, %+.2f %% of expected; in-bed %.1f Pa\n", drop, 100 * (drop / expected - 1),
+    std::printf("psri quick: total drop %.1f Pa (std %.1f Pa), %+.2f %% of expected; in-bed %.1f Pa\n", drop,
+                run.summary.at("pressure").at("total").at("std_pa").get<double>(), 100 * (drop / expected - 1),
                 run.summary.at("pressure").at("in_bed").at("mean_pa").get<double>());
     EXPECT_NEAR(drop, expected, 0.05 * expected);
+}
+
+TEST(PaperScenesQuick, PsriSolidsFluxVoidageRateRemovesThePressureNoise) {
+    // The same scene with d(voidage)/dt from the parcels' volume flux (engine/coupling/SolidsFluxRate.hpp):
+    // no displacement pulse when a parcel crosses a face, so the taps read the bed's weight without the
+    // noise of the voidage jumps (with the positions' rate the total drop's std is ≈ 30 % of W/A here).
+    const SceneRun run = runPsriQuick("--set coupling.voidage_rate=solids_flux");
+    expectStable(run);
+    const double expected = psriExpectedDrop(run);
+    const double drop = run.summary.at("pressure").at("total").at("mean_pa").get<double>();
+    const double spread = run.summary.at("pressure").at("total").at("std_pa").get<double>();
+    std::printf("psri quick, solids-flux rate: total drop %.1f Pa (std %.1f Pa), %+.2f %% of expected\n", drop, spread,
+                100 * (drop / expected - 1));
+    EXPECT_NEAR(drop, expected, 0.025 * expected);
+    EXPECT_LT(spread, 0.02 * expected);
 }
