@@ -543,6 +543,7 @@ CouplingParams readCoupling(Section& section, std::vector<Section>& bandSections
     coupling.smoothing = section.take<std::string>("smoothing");
     coupling.gasVelocityAtParcel = section.take<std::string>("gas_velocity_at_parcel");
     coupling.voidageRate = section.take<std::string>("voidage_rate");
+    coupling.scheme = section.take<std::string>("scheme");
     coupling.clusterSize = section.take<double>("cluster_size");
     coupling.clusterCells = static_cast<int>(section.take<long long>("cluster_cells"));
     coupling.bandwidth = section.takeOptional<double>("bandwidth").value_or(0.0);
@@ -728,7 +729,7 @@ Values coarseGrainingValues(const CoarseGrainingParams& coarse) {
 Values couplingValues(const CouplingParams& coupling) {
     Values values{{"drag", coupling.drag}, {"drag_correction", coupling.dragCorrection}, {"voidage", coupling.voidage},
                   {"smoothing", coupling.smoothing}, {"gas_velocity_at_parcel", coupling.gasVelocityAtParcel},
-                  {"voidage_rate", coupling.voidageRate},
+                  {"voidage_rate", coupling.voidageRate}, {"scheme", coupling.scheme},
                   {"cluster_size", coupling.clusterSize}, {"bandwidth", coupling.bandwidth},
                   {"min_voidage", coupling.minVoidage}, {"emms_scale", coupling.emmsScale}};
     // cluster_cells only counts when no cluster_size is given; the reader refuses both together.

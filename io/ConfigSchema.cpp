@@ -230,6 +230,11 @@ std::vector<SectionSchema> buildSchema() {
          key("gas_velocity_at_parcel", VT::String, std::string("cell"), oneOf({"cell", "gradient"}), "",
              "Gas velocity the drag sees at a parcel: its cell value, or reconstructed with the cell gradient "
              "(clipped to the neighbour range)."),
+         key("scheme", VT::String, std::string("concurrent"), oneOf({"concurrent", "sequential"}), "",
+             "Order of a coupling step: DEM and gas advance concurrently from state n (the parcels see the gas "
+             "of step n), or the gas first and the parcels then with its new velocity, the gas taking the "
+             "parcels' response into its exchange coefficient (partial elimination; momentum exchanged "
+             "consistently in dense, stiff cells)."),
          key("voidage_rate", VT::String, std::string("positions"), oneOf({"positions", "solids_flux"}), "",
              "d(voidage)/dt of the gas continuity: the change of the voidage from the parcels' positions between "
              "steps, or the divergence of the parcels' volume flux (no displacement pulse when a parcel crosses a "

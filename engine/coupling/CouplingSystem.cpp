@@ -28,6 +28,12 @@ CouplingSettings CouplingSettings::fromParams(const CaseParams& params) {
     if (c.gasVelocityAtParcel == "cell") s.gasVelocityAtParcel = GasVelocityAtParcel::Cell;
     else if (c.gasVelocityAtParcel == "gradient") s.gasVelocityAtParcel = GasVelocityAtParcel::Gradient;
     else throw InputError("coupling.gas_velocity_at_parcel: unknown value '" + c.gasVelocityAtParcel + "'; valid: cell, gradient");
+    if (c.scheme == "concurrent") s.sequential = false;
+    else if (c.scheme == "sequential") s.sequential = true;
+    else throw InputError("coupling.scheme: unknown value '" + c.scheme + "'; valid: concurrent, sequential");
+    if (s.sequential && s.gasVelocityAtParcel != GasVelocityAtParcel::Cell)
+        throw InputError("coupling.scheme = \"sequential\" takes the gas velocity of the parcel's cell; "
+                         "set coupling.gas_velocity_at_parcel = \"cell\"");
     if (c.voidageRate == "positions") s.voidageRate = VoidageRate::Positions;
     else if (c.voidageRate == "solids_flux") s.voidageRate = VoidageRate::SolidsFlux;
     else throw InputError("coupling.voidage_rate: unknown value '" + c.voidageRate + "'; valid: positions, solids_flux");
@@ -169,6 +175,15 @@ void CouplingSystem::computeDrag(const dem::ParcelArrays& parcels, const std::ve
         // −K u_c + (K u_c^n − F_drag), exactly −F_drag at u_c = u_c^n (the momentum identity).
         if (reconstructed) gasSource_[i] += out.coefficient * (cellVelocity - in.gasVelocity);
         parcelCoefficient_[i] = out.coefficient;
+        if (settings_.sequential && in.mass > 0.0) {
+            // Partial elimination (Spalding 1980): the parcels, advanced after the gas with its new velocity
+            // u^{n+1}, reach v^{n+1} = (v* + a u^{n+1}) / (1 + a) with v* their velocity without drag and
+            // a = K Δt / m, so the drag the gas feels is K / (1 + a) (u^{n+1} − v*): the gas's coefficient is
+            // K / (1 + a), exactly what the parcels then receive, and its source stays −F_drag at u^n.
+            const double reduced = out.coefficient / (1.0 + out.coefficient * dt / in.mass);
+            gasSource_[i] -= (out.coefficient - reduced) * cellVelocity;
+            parcelCoefficient_[i] = reduced;
+        }
         subStepCoefficient_[i] = settings_.implicitDrag ? out.coefficient : 0.0;
         parcelGasVelocity_[i] = in.gasVelocity;
     });

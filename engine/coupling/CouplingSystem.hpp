@@ -51,6 +51,7 @@ struct CouplingSettings {
     DragScaling dragScaling = DragScaling::Cubic;
     bool implicitDrag = true;          // parcel-side implicit drag (ParcelDrag.hpp)
     bool pressureGradientForce = true; // Model A: −V_p ∇p on every parcel
+    bool sequential = false;           // coupling.scheme = "sequential" (CouplingSequentialEffect.cpp)
     CouplingParams correctionSource;   // bands / table file of drag_correction = "table"
 
     // Validated settings of a case with [gas] and [particles].

@@ -36,7 +36,10 @@ std::vector<graph::Task> makeDemTasks(const CaseParams& params, graph::Simulatio
                     std::vector<std::string> writes, std::function<void(const StepContext&)> body) {
         tasks.push_back({std::move(name), std::move(reads), std::move(previous), std::move(writes), std::move(body)});
     };
-    task("dem.drift", {}, {"dem.force", "dem.velocity"}, {"dem.position"},
+    // Sequential coupling: the sub-steps wait for the gas step and its velocity at the parcels.
+    std::vector<std::string> driftReads;
+    if (params.gas && params.coupling.scheme == "sequential") driftReads.push_back("coupling.gas_at_parcels");
+    task("dem.drift", driftReads, {"dem.force", "dem.velocity"}, {"dem.position"},
          [&dem](const StepContext& c) { dem.drift(c.dt); });
     task("dem.neighbours", {"dem.position"}, {}, {"dem.neighbours"}, [&dem](const StepContext&) { dem.updateNeighbours(); });
     task("dem.pair_contacts", {"dem.neighbours"}, {}, {"dem.pair_contacts"},

@@ -368,6 +368,20 @@ Vec3 DemSystem::nonFluidForce(std::size_t i) const {
     return parcels.force[i] - fluid.heldForce[i] - fluid.dragForce[i];
 }
 
+void DemSystem::updateFluidGasVelocity(const std::vector<Vec3>& gasVelocity) {
+    if (!fluid.enabled() || gasVelocity.size() != parcels.size())
+        throw std::logic_error("DemSystem::updateFluidGasVelocity: no fluid forces or columns of another parcel count");
+    const bool current = forcesCurrent_;
+    tbb::parallel_for(std::size_t(0), parcels.size(), [&](std::size_t i) {
+        fluid.gasVelocity[i] = gasVelocity[i];
+        const double k = fluid.dragCoefficient[i];
+        if (!(k > 0.0)) return;   // a held drag keeps its prediction
+        const Vec3 drag = k * (gasVelocity[i] - parcels.velocity[i]);
+        if (current) parcels.force[i] += drag - fluid.dragForce[i];
+        fluid.dragForce[i] = drag;
+    });
+}
+
 void DemSystem::setFluidForces(const std::vector<Vec3>& pressureForce, const std::vector<double>& coefficient,
                                const std::vector<Vec3>& gasVelocity, const std::vector<Vec3>& predictedDrag,
                                const std::vector<std::int32_t>& cells, double dt) {

@@ -67,6 +67,9 @@ public:
     // up to date, so the first half-kick already sees them. predictedDrag[i] is the drag the gas was charged
     // for parcel i (held as the drag itself where coefficient[i] = 0); otherwise the drag is K (u − v) at
     // the current velocity, integrated implicitly.
+    // Sequential coupling (coupling.scheme): the gas velocity at each parcel of the gas step just solved
+    // replaces the one setFluidForces was given, and the drag of the first half-kick follows it.
+    void updateFluidGasVelocity(const std::vector<Vec3>& gasVelocity);
     void setFluidForces(const std::vector<Vec3>& pressureForce, const std::vector<double>& coefficient,
                         const std::vector<Vec3>& gasVelocity, const std::vector<Vec3>& predictedDrag,
                         const std::vector<std::int32_t>& cells, double dt);

@@ -112,6 +112,7 @@ struct CouplingParams {
     std::string voidage = "centroid";
     std::string smoothing = "none";
     std::string gasVelocityAtParcel = "cell";   // "cell" or "gradient" (reconstructed at the parcel)
+    std::string scheme = "concurrent";          // "concurrent" or "sequential" (CouplingSequentialEffect.cpp)
     std::string voidageRate = "positions";      // "positions" or "solids_flux" (engine/coupling/SolidsFluxRate.hpp)
     double clusterSize = 0.0;       // cell_clusters: cluster edge length [m] (0 = use clusterCells)
     int clusterCells = 8;           // cell_clusters: cells per cluster when clusterSize = 0

@@ -107,6 +107,10 @@ std::vector<BadConfig> badConfigs() {
          {"particles.contact", "unknown name \"hooke\"", "hertz_mindlin", "linear_spring_dashpot"}},
         {"misspelled_drag_law", replaced(b, "drag = \"gidaspow\"", "drag = \"gidaspov\""), "gidaspov",
          {"coupling.drag", "did you mean \"gidaspow\"?"}},
+        // Combinations refused with the reason.
+        {"sequential_scheme_with_gradient_velocity", b, "",
+         {"coupling.scheme = \"sequential\" takes the gas velocity of the parcel's cell", "gas_velocity_at_parcel = \"cell\""},
+         "--set coupling.scheme=sequential --set coupling.gas_velocity_at_parcel=gradient"},
         {"unknown_turbulence_model", replaced(b, "viscosity = 1.8e-5", "viscosity = 1.8e-5\nturbulence = \"les\""), "les",
          {"gas.turbulence", "laminar"}},
         {"unknown_boundary_type", replaced(b, "type = \"wall\"", "type = \"door\""), "door",
