@@ -38,8 +38,9 @@ struct SceneRun {
     std::filesystem::path out;
 };
 
-SceneRun runScene(const std::string& caseName, const std::string& overrides) {
-    const auto out = std::filesystem::path(CGDEM_TEST_TMP) / caseName;
+// `runName` names the output folder: ctest runs the tests of this file in parallel.
+SceneRun runScene(const std::string& caseName, const std::string& overrides, const std::string& runName = "") {
+    const auto out = std::filesystem::path(CGDEM_TEST_TMP) / (runName.empty() ? caseName : runName);
     std::filesystem::remove_all(out);
     std::string log;
     const int code = runCgdem("run " + std::string(CGDEM_SOURCE_DIR) + "/cases/" + caseName + " --threads 1 --quiet --out " +
@@ -128,12 +129,13 @@ TEST(PaperScenesQuick, RectBedPressureDropCarriesTheBed) {
 // DEM sub-step, full-K gas linearisation and flux-reconstructed gas velocity fixed it). ≈ 1 min on one core.
 namespace {
 // The quick psri scene (cases/psri_semicircular/README.md, "Quick version") with extra overrides.
-SceneRun runPsriQuick(const std::string& extra) {
+SceneRun runPsriQuick(const std::string& runName, const std::string& extra) {
     return runScene("psri_semicircular",
                     "--set mesh.size=0.03 --set coarse_graining.scale_factor=150 --set coarse_graining.contact_scaling=l2 "
                     "--set particles.count=11300 --set \"particles.fill=below 0.6\" --set particles.youngs_modulus=1e6 "
                     "--set gas.dt=4e-4 --set gas.pressure_tolerance=1e-8 --set time.end=0.4 --set output.statistics_from=0.2 "
-                    "--set output.vtk_interval=0 --set output.probe_interval=0 " + extra);
+                    "--set output.vtk_interval=0 --set output.probe_interval=0 " + extra,
+                    runName);
 }
 
 // W/A of the quick psri bed, corrected as expectedDrop does.
@@ -148,7 +150,7 @@ double psriExpectedDrop(const SceneRun& run) {
 } // namespace
 
 TEST(PaperScenesQuick, PsriTotalPressureDropCarriesTheBed) {
-    const SceneRun run = runPsriQuick("");
+    const SceneRun run = runPsriQuick("psri_quick", "");
     expectStable(run);
     const double expected = psriExpectedDrop(run);
     const double drop = run.summary.at("pressure").at("total").at("mean_pa").get<double>();
@@ -162,7 +164,7 @@ TEST(PaperScenesQuick, PsriSolidsFluxVoidageRateRemovesThePressureNoise) {
     // The same scene with d(voidage)/dt from the parcels' volume flux (engine/coupling/SolidsFluxRate.hpp):
     // no displacement pulse when a parcel crosses a face, so the taps read the bed's weight without the
     // noise of the voidage jumps (with the positions' rate the total drop's std is ≈ 30 % of W/A here).
-    const SceneRun run = runPsriQuick("--set coupling.voidage_rate=solids_flux");
+    const SceneRun run = runPsriQuick("psri_quick_solids_flux", "--set coupling.voidage_rate=solids_flux");
     expectStable(run);
     const double expected = psriExpectedDrop(run);
     const double drop = run.summary.at("pressure").at("total").at("mean_pa").get<double>();
