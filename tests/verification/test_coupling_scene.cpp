@@ -36,6 +36,9 @@ TEST(CouplingScene, NodesFollowTheConfig) {
     EXPECT_FALSE(plain.has("coupling.smoothing"));
     EXPECT_FALSE(plain.has("coupling.emms"));
     EXPECT_FALSE(plain.has("coupling.gas_velocity")) << "the cell value needs no reconstruction node";
+    EXPECT_FALSE(plain.has("coupling.gas_to_parcels")) << "the concurrent scheme hands the DEM the gas of step n";
+    auto sequential = graph::Scene::fromParams(io::loadConfig(writeCase("sequential", "drag = \"gidaspow\"\nscheme = \"sequential\"\n")));
+    EXPECT_TRUE(sequential.has("coupling.gas_to_parcels"));
     auto full = graph::Scene::fromParams(io::loadConfig(
         writeCase("full", "drag = \"gidaspow\"\ndrag_correction = \"zhang2010\"\nsmoothing = \"cell_clusters\"\ncluster_cells = 8\n"
                           "gas_velocity_at_parcel = \"gradient\"\n")));
@@ -44,6 +47,7 @@ TEST(CouplingScene, NodesFollowTheConfig) {
 
 TEST(CouplingScene, ShortCoupledRunStaysFiniteAndExchangesMomentum) {
     for (const std::string extra : {"", "voidage = \"divided\"\nsmoothing = \"diffusion\"\nbandwidth = 0.01\n",
+                                    "scheme = \"sequential\"\nvoidage_rate = \"solids_flux\"\n",
                                     "gas_velocity_at_parcel = \"gradient\"\ndrag_correction = \"yang2003\"\n"}) {
         const CaseParams params = io::loadConfig(writeCase("run", "drag = \"gidaspow\"\n" + extra));
         graph::Simulation sim(params, io::loadCaseMesh(params));
@@ -65,7 +69,7 @@ TEST(CouplingScene, ShortCoupledRunStaysFiniteAndExchangesMomentum) {
         EXPECT_LT(minEps, 0.97);   // the fill holds about 5.6 % solids
         EXPECT_GE(minEps, params.coupling.minVoidage);
         std::printf("%s: %zu parcels, total drag up %.4g N (weight %.4g N), min voidage %.3f\n",
-                    extra.empty() ? "centroid" : "divided+diffusion", dem->parcels.size(), upward,
+                    extra.empty() ? "defaults" : extra.substr(0, extra.find('\n')).c_str(), dem->parcels.size(), upward,
                     2523 * parcelVolume * 9.81, minEps);
     }
 }
