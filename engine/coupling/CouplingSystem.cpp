@@ -175,7 +175,7 @@ void CouplingSystem::computeDrag(const dem::ParcelArrays& parcels, const std::ve
         // −K u_c + (K u_c^n − F_drag), exactly −F_drag at u_c = u_c^n (the momentum identity).
         if (reconstructed) gasSource_[i] += out.coefficient * (cellVelocity - in.gasVelocity);
         parcelCoefficient_[i] = out.coefficient;
-        if (settings_.sequential && in.mass > 0.0) {
+        if (settings_.sequential && settings_.implicitDrag && in.mass > 0.0) {
             // Partial elimination (Spalding 1980): the parcels, advanced after the gas with its new velocity
             // u^{n+1}, reach v^{n+1} = (v* + a u^{n+1}) / (1 + a) with v* their velocity without drag and
             // a = K Δt / m, so the drag the gas feels is K / (1 + a) (u^{n+1} − v*): the gas's coefficient is

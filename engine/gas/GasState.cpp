@@ -13,7 +13,7 @@ std::size_t GasState::memoryBytes() const {
     const std::size_t cells = static_cast<std::size_t>(pressure.size());
     const std::size_t faces = flux.size();
     return sizeof(double) * (cells * (3 * 3 + 1 + 3 + 1 + 3) + faces * 4 +
-                             static_cast<std::size_t>(boundaryVelocity.size()));
+                             static_cast<std::size_t>(boundaryVelocity.size() + voidageRate.size()));
 }
 
 } // namespace cgdem::gas
