@@ -68,8 +68,12 @@ void giveVoidageToGas(const CouplingSystem& coupling, gas::GasSolver& solver, bo
     gas::GasState& gas = solver.state();
     const auto& eps = coupling.voidage();
     for (std::size_t c = 0; c < eps.size(); ++c) gas.voidage[static_cast<long>(c)] = eps[c];
-    const auto& rate = coupling.voidageRate();
-    if (!rate.empty()) gas.voidageRate = Eigen::Map<const gas::ScalarField>(rate.data(), static_cast<long>(rate.size()));
+    const auto& volumeRate = coupling.voidageVolumeRate();
+    if (!volumeRate.empty()) {
+        const auto& volumes = coupling.mesh().cellVolumes;
+        gas.voidageRate.resize(static_cast<long>(volumeRate.size()));
+        for (std::size_t c = 0; c < volumeRate.size(); ++c) gas.voidageRate[static_cast<long>(c)] = volumeRate[c] / volumes[c];
+    }
     if (firstStep) {
         gas.voidageOld = gas.voidage;
         gas.voidageOldOld = gas.voidage;

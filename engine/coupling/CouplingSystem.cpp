@@ -73,7 +73,7 @@ void CouplingSystem::mapVoidage(const dem::ParcelArrays& parcels) {
     solids_ = std::move(mapping.solids);
     spreadCells_ = mapping.spreadCells;
     if (settings_.voidageRate == VoidageRate::SolidsFlux)
-        voidageRate_ = voidageVolumeRate(*mesh_, cellSolidsFlux(solids_.size(), parcels));
+        volumeRate_ = coupling::voidageVolumeRate(*mesh_, cellSolidsFlux(solids_.size(), parcels));
 }
 
 void CouplingSystem::smooth() {
@@ -81,8 +81,8 @@ void CouplingSystem::smooth() {
     if (diffusion_) diffusion_->smooth(solids_);
     // The same linear, volume-conserving operator on the rate: the gas sees the displacement of the
     // smoothed solids.
-    if (!voidageRate_.empty() && clusters_) smoothOverClusters(*clusters_, mesh_->cellVolumes, voidageRate_);
-    if (!voidageRate_.empty() && diffusion_) diffusion_->smooth(voidageRate_);
+    if (!volumeRate_.empty() && clusters_) smoothOverClusters(*clusters_, mesh_->cellVolumes, volumeRate_);
+    if (!volumeRate_.empty() && diffusion_) diffusion_->smooth(volumeRate_);
 }
 
 void CouplingSystem::finishVoidage() {
@@ -90,7 +90,6 @@ void CouplingSystem::finishVoidage() {
     for (double e : voidage_) minVoidageSeen_ = std::min(minVoidageSeen_, e);
     clampedCells_ = clampVoidage(voidage_, settings_.minVoidage);
     clampedTotal_ += clampedCells_;
-    for (std::size_t c = 0; c < voidageRate_.size(); ++c) voidageRate_[c] /= mesh_->cellVolumes[c];
 }
 
 double CouplingSystem::parcelCoefficientAt(double eps, double slip, double d0, double l, double hd) const {

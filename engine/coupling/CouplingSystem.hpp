@@ -103,8 +103,8 @@ public:
     // --- results
     const std::vector<double>& solids() const { return solids_; }                  // S_k before clamping [m³]
     const std::vector<double>& voidage() const { return voidage_; }                // ε_k as used
-    // ∂ε_k/∂t from the parcels' volume flux [1/s]; empty unless VoidageRate::SolidsFlux.
-    const std::vector<double>& voidageRate() const { return voidageRate_; }
+    // V_k ∂ε_k/∂t from the parcels' volume flux [m³/s]; empty unless VoidageRate::SolidsFlux.
+    const std::vector<double>& voidageVolumeRate() const { return volumeRate_; }
     const std::vector<double>& exchangeCoefficient() const { return cellCoefficient_; }   // K_k [kg/(m³ s)]
     const std::vector<Vec3>& exchangeSource() const { return cellSource_; }               // S_k [N/m³]
     const std::vector<Vec3>& dragForce() const { return dragForce_; }             // per parcel [N]
@@ -150,7 +150,7 @@ private:
     std::unique_ptr<GasVelocityReconstruction> reconstruction_;   // only with GasVelocityAtParcel::Gradient
     std::vector<Vec3> reconstructedGasVelocity_;                  // per parcel, from reconstructGasVelocity
     std::vector<double> solids_, voidage_, cellCoefficient_;
-    std::vector<double> voidageRate_;   // V_k ∂ε_k/∂t [m³/s] until finishVoidage, then ∂ε_k/∂t [1/s]
+    std::vector<double> volumeRate_;    // V_k ∂ε_k/∂t [m³/s]
     std::vector<Vec3> cellSource_;
     std::vector<double> correction_, parcelCoefficient_, subStepCoefficient_;
     std::vector<Vec3> dragForce_, pressureForce_, gasSource_, parcelGasVelocity_;
