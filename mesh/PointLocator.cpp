@@ -127,8 +127,33 @@ double faceWarp(const Mesh& mesh, Index f) {
 PointLocator::PointLocator(const Mesh& mesh) : mesh_(mesh) {
     const Index nCells = mesh.nCells();
     const Index nFaces = mesh.nFaces();
-    std::vector<double> warp(nFaces);
-    tbb::parallel_for(Index(0), nFaces, [&](Index f) { warp[f] = faceWarp(mesh, f); });
+    faceWarp_.resize(nFaces);
+    tbb::parallel_for(Index(0), nFaces, [&](Index f) { faceWarp_[f] = faceWarp(mesh, f); });
+    const std::vector<double>& warp = faceWarp_;
+    // The plane of a triangle, and of a planar quadrilateral, through three of its own points: the test
+    // is then exact on the face's points themselves (a mesh vertex is exactly on every face plane through
+    // it), where the plane through the rounded centre misses them by ~1e-16 and lets a vertex of a prism
+    // box lie in two cells. The largest of the four corner triangles, if it keeps the face's orientation.
+    facePlanePoints_.assign(nFaces, {-1, -1, -1});
+    tbb::parallel_for(Index(0), nFaces, [&](Index f) {
+        const Index begin = mesh.facePointOffsets[f], n = mesh.facePointOffsets[f + 1] - begin;
+        const Index* p = mesh.facePoints.data() + begin;
+        if (n == 3) {
+            facePlanePoints_[f] = {p[0], p[1], p[2]};
+            return;
+        }
+        if (n != 4 || warp[f] > 0.0) return;
+        double best = 0.0;
+        for (Index k = 0; k < 4; ++k) {
+            const Index a = p[(k + 3) % 4], b = p[k], c = p[(k + 1) % 4];
+            const Vec3 normal = (mesh.points[c] - mesh.points[b]).cross(mesh.points[a] - mesh.points[b]);
+            const double alignment = normal.dot(mesh.faceAreas[f]);
+            if (alignment > best) {
+                best = alignment;
+                facePlanePoints_[f] = {b, c, a};
+            }
+        }
+    });
 
     cellLower_.resize(nCells);
     cellUpper_.resize(nCells);
@@ -227,11 +252,11 @@ std::array<int, 3> PointLocator::binOf(const Vec3& x) const {
 }
 
 PointLocator::FaceSide PointLocator::faceSide(Index face, const Vec3& x) const {
-    const Index begin = mesh_.facePointOffsets[face];
-    if (mesh_.facePointOffsets[face + 1] - begin == 3) {
-        const Vec3& a = mesh_.points[mesh_.facePoints[begin]];
-        const Vec3& b = mesh_.points[mesh_.facePoints[begin + 1]];
-        const Vec3& c = mesh_.points[mesh_.facePoints[begin + 2]];
+    const auto& plane = facePlanePoints_[face];
+    if (plane[0] >= 0) {
+        const Vec3& a = mesh_.points[plane[0]];
+        const Vec3& b = mesh_.points[plane[1]];
+        const Vec3& c = mesh_.points[plane[2]];
         const Vec3 u = b - a, v = c - a, w = x - a;
         const Vec3 normal = u.cross(v);
         const double s = w.dot(normal);
@@ -261,15 +286,14 @@ PointLocator::FaceSide PointLocator::faceSide(Index face, const Vec3& x) const {
 
 int PointLocator::perturbedSign(Index face, const Vec3& x, const FaceSide& side) const {
     if (side.sign != 0) return side.sign;
-    const Index begin = mesh_.facePointOffsets[face];
-    const bool triangle = mesh_.facePointOffsets[face + 1] - begin == 3;
+    const auto& plane = facePlanePoints_[face];
     for (int i = 0; i < 3; ++i) {
         const double direction = x[i] < perturbationCentre_[i] ? 1.0 : -1.0;
         int component;
-        if (triangle) {
-            const Vec3& a = mesh_.points[mesh_.facePoints[begin]];
-            const Vec3& b = mesh_.points[mesh_.facePoints[begin + 1]];
-            const Vec3& c = mesh_.points[mesh_.facePoints[begin + 2]];
+        if (plane[0] >= 0) {
+            const Vec3& a = mesh_.points[plane[0]];
+            const Vec3& b = mesh_.points[plane[1]];
+            const Vec3& c = mesh_.points[plane[2]];
             component = exactNormalComponent(a, b, c, i);
         } else {
             component = signOf(mesh_.faceAreas[face][i]);
@@ -305,9 +329,13 @@ double PointLocator::violation(Index cell, const Vec3& x) const {
     const Vec3 outside = (cellLower_[cell] - x).cwiseMax(x - cellUpper_[cell]).cwiseMax(Vec3::Zero());
     double worst = outside.maxCoeff() / scale;
     for (Index k = mesh_.cellFaceOffsets[cell]; k < mesh_.cellFaceOffsets[cell + 1]; ++k) {
+        const Index face = mesh_.cellFaces[k];
         double v = 0.0;
-        claims(cell, mesh_.cellFaces[k], x, &v);
-        worst = std::max(worst, v);
+        if (claims(cell, face, x, &v)) continue;
+        // A point on the true (bilinear) surface of a warped face is at most the warp from its plane; twice
+        // that covers the gaps along the edges of warped cells (a vertex of 2 %-jittered hexahedra misses
+        // every one of its cells by up to the warp). Planar faces allow nothing beyond rounding.
+        worst = std::max(worst, std::max(v - 2.0 * faceWarp_[face] / scale, 0.0));
     }
     return worst;
 }
@@ -321,11 +349,12 @@ Index PointLocator::gridLocate(const Vec3& x) const {
         if (contains(binCells_[k], x)) return binCells_[k];
     // No cell claims x: a sliver between face planes, or just outside the boundary.
     Index best = -1;
-    double bestViolation = kGapTolerance;
+    double bestViolation = std::numeric_limits<double>::infinity();
     for (Index k = begin; k < end; ++k) {
-        const double v = violation(binCells_[k], x);
-        if (v <= bestViolation && (best < 0 || v < bestViolation)) {
-            best = binCells_[k];
+        const Index cell = binCells_[k];
+        const double v = violation(cell, x);
+        if (v <= kGapTolerance && v < bestViolation) {
+            best = cell;
             bestViolation = v;
         }
     }

@@ -8,9 +8,10 @@
 //  * Each face is a plane with a side test s(x): for a triangle, the sign of the orientation
 //    (x - a) . ((b - a) x (c - a)) of its points a, b, c, evaluated exactly (floating-point filter with an
 //    exact expansion-arithmetic fallback, Shewchuk 1997, "Adaptive precision floating-point arithmetic and
-//    fast robust geometric predicates"); for a quadrilateral, the plane through the face centre x_f with
-//    the area vector S_f, s = (x - x_f) . S_f, also evaluated exactly on the stored doubles. S_f points out
-//    of the owner, so s < 0 is the owner's side.
+//    fast robust geometric predicates"); a planar quadrilateral is tested the same way on three of its
+//    points; a warped one by the plane through the face centre x_f with the area vector S_f,
+//    s = (x - x_f) . S_f, also evaluated exactly on the stored doubles. S_f points out of the owner, so
+//    s < 0 is the owner's side.
 //  * Internal faces are half-open. A point exactly on an internal face plane (s == 0) is assigned as if it
 //    were moved by an infinitesimal displacement eps * (sx, sy*eps, sz*eps^2) (simulation of simplicity,
 //    Edelsbrunner & Muecke 1990), with each sign pointing from the point towards the centre of the mesh
@@ -23,7 +24,8 @@
 // With planar faces (all tetrahedral meshes, box-like hexahedral meshes) cells tile space exactly and every
 // point of the closed domain is in exactly one cell. Warped quadrilaterals are replaced by their planes, so
 // slivers of gap or overlap of the order of the warp appear along edges: a point in a gap goes to the
-// candidate cell with the smallest normalised violation if that is below kGapTolerance (else outside), a
+// candidate cell with the smallest normalised violation if that is below kGapTolerance, where a warped face
+// is only violated beyond twice its warp (else outside), a
 // point in an overlap to the lowest-numbered cell that contains it; the walk is not trusted next to warped
 // faces and defers to the grid there.
 //
@@ -38,7 +40,8 @@ namespace cgdem::mesh {
 class PointLocator {
 public:
     // Largest face-plane violation, as a fraction of the cell's length scale V^(1/3), still accepted for a
-    // point that no cell contains (gaps between planar approximations of warped faces).
+    // point that no cell contains; a warped face counts as violated only beyond twice its warp (the gaps
+    // between the planar approximations of warped faces).
     static constexpr double kGapTolerance = 1e-10;
     // Most faces a walk crosses before it gives up and asks the grid.
     static constexpr int kMaxWalkSteps = 64;
@@ -86,6 +89,8 @@ private:
     std::vector<Index> binCells_;
     std::vector<Vec3> cellLower_, cellUpper_;
     std::vector<double> cellScale_;
+    std::vector<double> faceWarp_;   // largest distance of a face's points from its plane [m], 0 if planar
+    std::vector<std::array<Index, 3>> facePlanePoints_;   // three points spanning a planar face, or -1
     std::vector<std::uint8_t> walkTrusted_;
 };
 
