@@ -64,6 +64,19 @@ double signedCellVolume(const RawMesh& raw, Index c) {
     return volume;
 }
 
+// Spread of the face normals of a cell from its own node order (faceNormalSpread).
+double cellFaceNormalSpread(const RawMesh& raw, Index c) {
+    const Index* nodes = raw.cellPoints.data() + raw.cellPointOffsets[c];
+    std::array<Vec3, 6> areas;
+    std::size_t n = 0;
+    for (const LocalFace& lf : localFaces(raw.cellTypes[c])) {
+        std::array<Vec3, 4> pts;
+        for (int i = 0; i < lf.nPoints; ++i) pts[i] = raw.points[nodes[lf.points[i]]];
+        if (n < areas.size()) areas[n++] = faceGeometry(std::span<const Vec3>(pts.data(), static_cast<std::size_t>(lf.nPoints))).area;
+    }
+    return faceNormalSpread(faceNormalTensor(std::span<const Vec3>(areas.data(), n)));
+}
+
 void checkElements(const RawMesh& raw) {
     if (raw.nCells() == 0) throw InputError(fmt::format("{}: 2-D mesh: no volume elements (tetrahedra, hexahedra, prisms or pyramids)", raw.source));
     const Index nPoints = static_cast<Index>(raw.points.size());
@@ -88,6 +101,27 @@ void checkElements(const RawMesh& raw) {
         // The cube of a mean edge estimate: a cell below 1e-9 of it is degenerate whatever its shape.
         const double scale = std::cbrt(std::abs(volumes[c])) ;
         if (volumes[c] <= 0.0 || scale <= 1e-12 * extent) bad.push_back(c);
+    }
+    if (bad.empty()) {
+        // A positive volume is not enough: a sliver whose face normals (nearly) lie in one plane has no
+        // well-defined cell velocity (faceNormalSpread, MeshGeometry.hpp).
+        std::vector<double> spreads(raw.nCells());
+        tbb::parallel_for(Index(0), raw.nCells(), [&](Index c) { spreads[c] = cellFaceNormalSpread(raw, c); });
+        std::vector<Index> flat;
+        for (Index c = 0; c < raw.nCells(); ++c)
+            if (!(spreads[c] > kMinFaceNormalSpread)) flat.push_back(c);
+        if (!flat.empty()) {
+            std::string list;
+            for (std::size_t i = 0; i < std::min<std::size_t>(flat.size(), 5); ++i) {
+                const Index c = flat[i];
+                list += fmt::format("{}element {} ({}) at {} volume {:.3e} m3, face-normal spread {:.2e}", i ? "; " : "",
+                                    raw.cellTags[c], cellTypeName(raw.cellTypes[c]), fmtPoint(cellPointAverage(raw, c)),
+                                    volumes[c], spreads[c]);
+            }
+            throw InputError(fmt::format("{}: {} degenerate (flat sliver) cell(s), face normals (nearly) within one plane "
+                                         "(spread det(T)/(tr(T)/3)^3 at most {:.0e}): {}{}; remesh or optimise these elements",
+                                         raw.source, flat.size(), kMinFaceNormalSpread, list, flat.size() > 5 ? "; ..." : ""));
+        }
     }
     if (!bad.empty()) {
         std::string list;

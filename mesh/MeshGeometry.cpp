@@ -1,5 +1,7 @@
 #include "mesh/MeshGeometry.hpp"
 
+#include <Eigen/LU>
+
 #include <array>
 #include <cmath>
 
@@ -38,6 +40,22 @@ FaceGeometry faceGeometry(std::span<const Vec3> points) {
         weightSum += weight;
     }
     return {weightSum > 0.0 ? Vec3(weightedCentre / weightSum) : estimate, area};
+}
+
+Eigen::Matrix3d faceNormalTensor(std::span<const Vec3> areas) {
+    Eigen::Matrix3d tensor = Eigen::Matrix3d::Zero();
+    for (const Vec3& area : areas) {
+        const double magnitude = area.norm();
+        if (magnitude > 0.0) tensor += area * area.transpose() / magnitude;
+    }
+    return tensor;
+}
+
+double faceNormalSpread(const Eigen::Matrix3d& tensor) {
+    const double scale = tensor.trace() / 3.0;
+    if (!(scale > 0.0)) return 0.0;
+    const double spread = tensor.determinant() / (scale * scale * scale);
+    return std::isfinite(spread) ? spread : 0.0;
 }
 
 double cellClosureError(const Mesh& mesh, Index cell) {

@@ -1,24 +1,28 @@
 #include "engine/gas/FluxReconstruction.hpp"
 
+#include <array>
+#include <span>
 #include <stdexcept>
 
 #include <Eigen/LU>
 #include <fmt/format.h>
 #include <tbb/parallel_for.h>
 
+#include "mesh/MeshGeometry.hpp"
+
 namespace cgdem::gas {
 
 FluxReconstruction::FluxReconstruction(const mesh::Mesh& mesh) : mesh_(mesh), inverse_(static_cast<std::size_t>(mesh.nCells())) {
     tbb::parallel_for(mesh::Index(0), mesh.nCells(), [&](mesh::Index c) {
-        Eigen::Matrix3d tensor = Eigen::Matrix3d::Zero();
-        for (mesh::Index k = mesh.cellFaceOffsets[c]; k < mesh.cellFaceOffsets[c + 1]; ++k) {
-            const Vec3& area = mesh.faceAreas[mesh.cellFaces[k]];
-            tensor += area * area.transpose() / area.norm();
-        }
-        // A closed cell's face normals span space, so the tensor is positive definite.
-        const double scale = tensor.trace() / 3.0;
-        if (!(scale > 0.0) || !(tensor.determinant() > 1e-12 * scale * scale * scale))
-            throw std::runtime_error(fmt::format("cell {}: its face normals do not span space", c));
+        std::array<Vec3, 6> areas;   // at most six faces: tetrahedra, pyramids, prisms, hexahedra
+        const auto n = static_cast<std::size_t>(mesh.cellFaceOffsets[c + 1] - mesh.cellFaceOffsets[c]);
+        if (n > areas.size()) throw std::logic_error(fmt::format("{}: cell {} has {} faces", mesh.source, c, n));
+        for (std::size_t k = 0; k < n; ++k) areas[k] = mesh.faceAreas[mesh.cellFaces[mesh.cellFaceOffsets[c] + static_cast<mesh::Index>(k)]];
+        const Eigen::Matrix3d tensor = mesh::faceNormalTensor(std::span<const Vec3>(areas.data(), n));
+        // The mesh builder refuses cells whose normals do not span space (by element, with its position);
+        // reaching this means a mesh that bypassed it.
+        if (!(mesh::faceNormalSpread(tensor) > mesh::kMinFaceNormalSpread))
+            throw std::logic_error(fmt::format("{}: cell {}: its face normals do not span space", mesh.source, c));
         inverse_[static_cast<std::size_t>(c)] = tensor.inverse();
     });
 }
