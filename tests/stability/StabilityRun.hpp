@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <limits>
 #include <string>
 
@@ -117,18 +118,29 @@ inline double parcelMass(const graph::SimulationState& state) {
     return mass;
 }
 
-// Loads and runs the case to [time] end; a refusal (bad input or a detected instability) is recorded, not thrown.
-inline Watch run(const fs::path& dir, const std::vector<std::string>& overrides = {}) {
+// Called with the state after insertion (t = 0) and after every coupling step, after the common checks:
+// what a test measures of its own case.
+using Observer = std::function<void(const graph::SimulationState&)>;
+
+// Loads `caseOrToml` (a case folder or its .toml, e.g. one of cases/) with `overrides` and runs it to
+// [time] end; `label` names it in the printed line. A refusal (bad input or a detected instability) is
+// recorded, not thrown.
+inline Watch runCase(const fs::path& caseOrToml, const std::string& label, const std::vector<std::string>& overrides = {},
+                     const Observer& observe = {}) {
     Watch w;
     try {
-        const CaseParams params = io::loadConfig(dir / "case.toml", overrides);
+        const CaseParams params = io::loadConfig(caseOrToml, overrides);
         graph::Simulation simulation(params, io::loadCaseMesh(params));
         const auto& state = simulation.state();
         w.cells = state.mesh->nCells();
         w.dtGas = params.gas ? simulation.stepping().couplingDt : 0.0;
         w.initialMass = parcelMass(state);
         inspect(state, w);
-        simulation.run(params.time.end, [&](const graph::StepContext&) { inspect(state, w); });
+        if (observe) observe(state);
+        simulation.run(params.time.end, [&](const graph::StepContext&) {
+            inspect(state, w);
+            if (observe) observe(state);
+        });
         w.steps = state.step;
         w.parcels = summaryCount(state, "parcels");
         w.inserted = summaryCount(state, "conservation.parcels_inserted");
@@ -140,10 +152,15 @@ inline Watch run(const fs::path& dir, const std::vector<std::string>& overrides 
     }
     std::printf("[%s] cells %ld, steps %ld, eps [%.4g, %.4g], max |v| %.3g m/s, max KE %.3g J, mass %.3g kg, "
                 "parcels %lld = %lld inserted - %lld exited - %lld lost, gas imbalance %.3g%s%s\n",
-                dir.filename().c_str(), w.cells, w.steps, w.minVoidage, w.maxVoidage, w.maxParcelSpeed, w.maxKineticEnergy,
+                label.c_str(), w.cells, w.steps, w.minVoidage, w.maxVoidage, w.maxParcelSpeed, w.maxKineticEnergy,
                 w.initialMass, w.parcels, w.inserted, w.exited, w.lost, w.gasImbalance,
                 w.refusal.empty() ? "" : ", refused: ", w.refusal.c_str());
     return w;
+}
+
+// Loads and runs CGDEM_TEST_TMP/<name>/case.toml (writeCase) to [time] end.
+inline Watch run(const fs::path& dir, const std::vector<std::string>& overrides = {}, const Observer& observe = {}) {
+    return runCase(dir / "case.toml", dir.filename().string(), overrides, observe);
 }
 
 // The common assertions of section 5. Kinetic energy can only come from gravity (a drop of at most the
