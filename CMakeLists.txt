@@ -16,9 +16,24 @@ list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 option(CGDEM_BUILD_TESTS "Build the test suite" ON)
 option(CGDEM_BUILD_BENCH "Build the benchmarks in tests/bench" ON)
 option(CGDEM_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(CGDEM_SANITIZE_THREAD "Build with ThreadSanitizer (needs a oneTBB built with it: make tsan)" OFF)
 option(CGDEM_FUZZ "Build the libFuzzer targets in tests/fuzz (clang; every library instrumented)" OFF)
 
+if(CGDEM_SANITIZE AND CGDEM_SANITIZE_THREAD)
+  message(FATAL_ERROR "CGDEM_SANITIZE and CGDEM_SANITIZE_THREAD cannot be combined (ASan and TSan exclude each other)")
+endif()
+
 find_package(TBB REQUIRED)
+if(CGDEM_SANITIZE_THREAD)
+  # oneTBB hands tasks between threads inside libtbb.so; an uninstrumented libtbb hides those hand-offs
+  # from TSan, which then reports every task's first access as a race. `make tsan` builds the Debian
+  # source of the installed libtbb-dev with -fsanitize=thread and passes its TBB_DIR.
+  get_target_property(_cgdem_tbb_location TBB::tbb LOCATION)
+  if(_cgdem_tbb_location MATCHES "^/usr/")
+    message(FATAL_ERROR "CGDEM_SANITIZE_THREAD needs a oneTBB built with -fsanitize=thread, found the system "
+                        "${_cgdem_tbb_location}: run `make tsan`, or pass -DTBB_DIR=<tsan oneTBB>/lib/cmake/TBB")
+  endif()
+endif()
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(VTK 9 REQUIRED COMPONENTS CommonCore CommonDataModel CommonMisc IOXML IOXMLParser FiltersVerdict)
 find_package(tomlplusplus REQUIRED)
@@ -34,6 +49,10 @@ target_compile_options(cgdem_warnings INTERFACE -Wall -Wextra)
 if(CGDEM_SANITIZE)
   target_compile_options(cgdem_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
   target_link_options(cgdem_warnings INTERFACE -fsanitize=address,undefined)
+endif()
+if(CGDEM_SANITIZE_THREAD)
+  target_compile_options(cgdem_warnings INTERFACE -fsanitize=thread -fno-omit-frame-pointer)
+  target_link_options(cgdem_warnings INTERFACE -fsanitize=thread)
 endif()
 
 if(CGDEM_FUZZ)

@@ -1,7 +1,12 @@
 include(GoogleTest)
 # One executable per test file (tests/<family>/<name>.cpp -> <family>_<name>), so adding a test needs no
 # edit here and one broken file does not stop the others from building.
-foreach(family unit verification stability input)
+# CGDEM_TEST_FAMILIES narrows the build to some families (the sanitizer builds take unit and stability).
+set(CGDEM_TEST_FAMILIES "unit;verification;stability;input" CACHE STRING "Test families to build")
+foreach(family ${CGDEM_TEST_FAMILIES})
+  if(NOT family MATCHES "^(unit|verification|stability|input)$")
+    message(FATAL_ERROR "CGDEM_TEST_FAMILIES: unknown family '${family}' (expected unit, verification, stability or input)")
+  endif()
   file(GLOB _sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${family}/*.cpp)
   foreach(src ${_sources})
     get_filename_component(name ${src} NAME_WE)

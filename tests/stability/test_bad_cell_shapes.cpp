@@ -164,7 +164,9 @@ SliverMesh sliverMesh(double jitter, long maxFlips, double minDihedral = 0.0) {
     std::vector<char> used(raw.nCells(), 0);
     std::vector<std::array<Index, 4>> added;
     std::vector<Index> firstSliver;   // index in `added` of each flip's sliver
-    for (const auto& [f, cells] : faces) {
+    for (const auto& entry : faces) {
+        const auto& f = entry.first;        // not a structured binding: clang 14 cannot capture those
+        const auto& cells = entry.second;
         if (out.slivers >= maxFlips) break;
         if (cells.size() != 2 || used[cells[0]] || used[cells[1]]) continue;
         auto opposite = [&](Index c) {
