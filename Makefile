@@ -62,13 +62,15 @@ fuzz: deps
 # run times). Findings abort the test. tests/sanitize/*.supp silence third-party findings only (gmsh's
 # mesher leaks, a oneTBB header's vptr downcast), each with its reason; cgdem's own code is never
 # suppressed. (CGDEM_SANITIZE=ON gives the same sanitizers in a gcc build.)
+# The psri column on its 11 mm mesh (95 550 cells) takes over ten minutes under ASan; it runs in `make test`.
+SANITIZE_EXCLUDE = PsriFineMesh
 sanitize: deps
 	$(SANITIZE_CONFIGURE)
 	cmake --build $(SANITIZE_BUILD) -j $(JOBS)
 	cd $(SANITIZE_BUILD) && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
 	  LSAN_OPTIONS=suppressions=$(CURDIR)/tests/sanitize/lsan.supp:print_suppressions=0 \
 	  UBSAN_OPTIONS=suppressions=$(CURDIR)/tests/sanitize/ubsan.supp:print_stacktrace=1:halt_on_error=1 \
-	  ctest --output-on-failure -j $(JOBS) --timeout 1800 -L 'unit|stability'
+	  ctest --output-on-failure -j $(JOBS) --timeout 1800 -L 'unit|stability' -E '$(SANITIZE_EXCLUDE)'
 
 # ThreadSanitizer build of the solver and its unit tests and short stability cases (the task graph's
 # concurrent branches, the parallel loops and their reductions). TSan only sees oneTBB's task hand-offs if libtbb
