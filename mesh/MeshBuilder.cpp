@@ -77,6 +77,18 @@ double cellFaceNormalSpread(const RawMesh& raw, Index c) {
     return faceNormalSpread(faceNormalTensor(std::span<const Vec3>(areas.data(), n)));
 }
 
+// The first five of `cells` by element tag, type and position, each with its `detail`; "; ..." if more.
+template <class Detail>
+std::string describeCells(const RawMesh& raw, const std::vector<Index>& cells, Detail&& detail) {
+    std::string list;
+    for (std::size_t i = 0; i < std::min<std::size_t>(cells.size(), 5); ++i) {
+        const Index c = cells[i];
+        list += fmt::format("{}element {} ({}) at {} {}", i ? "; " : "", raw.cellTags[c], cellTypeName(raw.cellTypes[c]),
+                            fmtPoint(cellPointAverage(raw, c)), detail(c));
+    }
+    return cells.size() > 5 ? list + "; ..." : list;
+}
+
 void checkElements(const RawMesh& raw) {
     if (raw.nCells() == 0) throw InputError(fmt::format("{}: 2-D mesh: no volume elements (tetrahedra, hexahedra, prisms or pyramids)", raw.source));
     const Index nPoints = static_cast<Index>(raw.points.size());
@@ -102,37 +114,24 @@ void checkElements(const RawMesh& raw) {
         const double scale = std::cbrt(std::abs(volumes[c])) ;
         if (volumes[c] <= 0.0 || scale <= 1e-12 * extent) bad.push_back(c);
     }
-    if (bad.empty()) {
-        // A positive volume is not enough: a sliver whose face normals (nearly) lie in one plane has no
-        // well-defined cell velocity (faceNormalSpread, MeshGeometry.hpp).
-        std::vector<double> spreads(raw.nCells());
-        tbb::parallel_for(Index(0), raw.nCells(), [&](Index c) { spreads[c] = cellFaceNormalSpread(raw, c); });
-        std::vector<Index> flat;
-        for (Index c = 0; c < raw.nCells(); ++c)
-            if (!(spreads[c] > kMinFaceNormalSpread)) flat.push_back(c);
-        if (!flat.empty()) {
-            std::string list;
-            for (std::size_t i = 0; i < std::min<std::size_t>(flat.size(), 5); ++i) {
-                const Index c = flat[i];
-                list += fmt::format("{}element {} ({}) at {} volume {:.3e} m3, face-normal spread {:.2e}", i ? "; " : "",
-                                    raw.cellTags[c], cellTypeName(raw.cellTypes[c]), fmtPoint(cellPointAverage(raw, c)),
-                                    volumes[c], spreads[c]);
-            }
-            throw InputError(fmt::format("{}: {} degenerate (flat sliver) cell(s), face normals (nearly) within one plane "
-                                         "(spread det(T)/(tr(T)/3)^3 at most {:.0e}): {}{}; remesh or optimise these elements",
-                                         raw.source, flat.size(), kMinFaceNormalSpread, list, flat.size() > 5 ? "; ..." : ""));
-        }
-    }
-    if (!bad.empty()) {
-        std::string list;
-        for (std::size_t i = 0; i < std::min<std::size_t>(bad.size(), 5); ++i) {
-            const Index c = bad[i];
-            list += fmt::format("{}element {} ({}) at {} volume {:.3e} m3", i ? "; " : "", raw.cellTags[c],
-                                cellTypeName(raw.cellTypes[c]), fmtPoint(cellPointAverage(raw, c)), volumes[c]);
-        }
-        throw InputError(fmt::format("{}: {} inverted or zero-volume cell(s): {}{}", raw.source, bad.size(), list,
-                                     bad.size() > 5 ? "; ..." : ""));
-    }
+    if (!bad.empty())
+        throw InputError(fmt::format("{}: {} inverted or zero-volume cell(s): {}", raw.source, bad.size(),
+                                     describeCells(raw, bad, [&](Index c) { return fmt::format("volume {:.3e} m3", volumes[c]); })));
+
+    // A positive volume is not enough: a sliver whose face normals (nearly) lie in one plane has no
+    // well-defined cell velocity (faceNormalSpread, MeshGeometry.hpp).
+    std::vector<double> spreads(raw.nCells());
+    tbb::parallel_for(Index(0), raw.nCells(), [&](Index c) { spreads[c] = cellFaceNormalSpread(raw, c); });
+    std::vector<Index> flat;
+    for (Index c = 0; c < raw.nCells(); ++c)
+        if (!(spreads[c] > kMinFaceNormalSpread)) flat.push_back(c);
+    if (!flat.empty())
+        throw InputError(fmt::format(
+            "{}: {} degenerate (flat sliver) cell(s), face normals (nearly) within one plane (spread det(T)/(tr(T)/3)^3 at "
+            "most {:.0e}): {}; remesh or optimise these elements",
+            raw.source, flat.size(), kMinFaceNormalSpread, describeCells(raw, flat, [&](Index c) {
+                return fmt::format("volume {:.3e} m3, face-normal spread {:.2e}", volumes[c], spreads[c]);
+            })));
 }
 
 } // namespace

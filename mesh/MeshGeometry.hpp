@@ -26,7 +26,7 @@ void computeGeometry(Mesh& mesh);
 double cellClosureError(const Mesh& mesh, Index cell);
 
 // The face-normal tensor T = sum S_f S_f^T / |S_f| of a cell's face area vectors, and its spread
-// det(T) / (tr(T)/3)^3 (a cell determinant, as in OpenFOAM's checkMesh): 1 for a cube, about 0.7-0.8 for
+// det(T) / (tr(T)/3)^3 (a cell determinant, as in OpenFOAM's checkMesh): 1 for a cube, 0.67 and up for
 // gmsh's hexahedra of the curved psri column, 0.01 and up for gmsh's optimised tetrahedra, ~6.75/a^2 for a
 // flat cell of aspect ratio a (0.006 for prisms of aspect 121), 1e-8 for a tetrahedral sliver of 0.5 degree
 // dihedral angle, 0 when the normals lie in one plane. The gas's face-flux reconstruction solves with T
