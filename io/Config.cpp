@@ -459,6 +459,7 @@ GasParams readGas(Section& section) {
     gas.gradient = section.take<std::string>("gradient");
     gas.velocityUpdate = section.take<std::string>("velocity_update");
     gas.timeScheme = section.take<std::string>("time_scheme");
+    gas.momentumPredictor = section.take<std::string>("momentum_predictor");
     gas.correctors = static_cast<int>(section.take<long long>("correctors"));
     gas.outerCorrectors = static_cast<int>(section.take<long long>("outer_correctors"));
     gas.nonOrthogonalCorrectors = static_cast<int>(section.take<long long>("non_orthogonal_correctors"));
@@ -699,7 +700,8 @@ Values gasValues(const GasParams& gas) {
             {"turbulence_intensity", gas.turbulenceIntensity}, {"turbulence_length_scale", gas.turbulenceLengthScale},
             {"momentum_model", gas.momentumModel}, {"voidage", gas.voidage},
             {"convection", gas.convection}, {"gradient", gas.gradient},
-            {"velocity_update", gas.velocityUpdate}, {"time_scheme", gas.timeScheme}, {"correctors", static_cast<long long>(gas.correctors)},
+            {"velocity_update", gas.velocityUpdate}, {"time_scheme", gas.timeScheme}, {"momentum_predictor", gas.momentumPredictor},
+            {"correctors", static_cast<long long>(gas.correctors)},
             {"outer_correctors", static_cast<long long>(gas.outerCorrectors)},
             {"non_orthogonal_correctors", static_cast<long long>(gas.nonOrthogonalCorrectors)},
             {"velocity_relaxation", gas.velocityRelaxation}, {"pressure_relaxation", gas.pressureRelaxation},

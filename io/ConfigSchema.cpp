@@ -143,6 +143,8 @@ std::vector<SectionSchema> buildSchema() {
              "Pressure part of the cell velocity: from the cell pressure gradient (second order on any mesh), or reconstructed from the conservative face fluxes (robust where the drag coefficient jumps between cells, as at the surface of a dense bed); auto = face_flux with [particles], cell_gradient without."),
          key("time_scheme", VT::String, std::string("euler"), oneOf({"euler", "bdf2"}), "",
              "Time discretisation: implicit Euler or second-order backward differences."),
+         key("momentum_predictor", VT::String, std::string("on"), oneOf({"on", "off"}), "",
+             "Solve the momentum equation before the PISO correctors (on), or start them from the old velocity (off). Off, or outer iterations, where the gas crosses cells much thinner than it moves in a step (Courant number of tens, as in thin prism layers) and PISO diverges."),
          key("correctors", VT::Integer, 2LL, range(atLeast(1.0), atMost(20.0)), "", "PISO pressure correctors per step."),
          key("outer_correctors", VT::Integer, 1LL, range(atLeast(1.0), atMost(1000.0)), "",
              "Outer (SIMPLE/PIMPLE) iterations per step; use with relaxation < 1."),

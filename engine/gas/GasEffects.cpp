@@ -32,6 +32,7 @@ struct GasRun {
     long turbulenceClipped = 0;   // cells where a floor of k or e acted, summed over steps
     double worstImbalance = 0.0;
     long pressureIterations = 0, steps = 0;
+    double maxDominance = 1.0;        // of the momentum matrix over the run (GasStepReport)
 
     void publish() {
         const auto& state = solver.state();
@@ -67,6 +68,17 @@ std::vector<graph::Task> makeGasTasks(const CaseParams& params, graph::Simulatio
     state.summaryValues["gas.pressure_iterations_per_step"] = [&run] {
         return run.steps > 0 ? static_cast<double>(run.pressureIterations) / run.steps : 0.0;
     };
+    state.summaryValues["gas.max_momentum_dominance"] = [&run] { return run.maxDominance; };
+    state.instabilityCauses.push_back([&run] {
+        const GasStepReport& last = run.last;
+        if (!(last.momentumDominance > kHighMomentumDominance)) return std::string();
+        const Vec3& at = run.solver.mesh().cellCentres[last.dominantCell];
+        return fmt::format("the gas crosses cells much thinner than it moves in a step: the momentum diagonal is {:.3g} "
+                           "times its time term in cell {} at ({:.4g}, {:.4g}, {:.4g}) m, where PISO's splitting error "
+                           "grows; use outer iterations (gas.outer_correctors = 3, gas.velocity_relaxation = 0.7), "
+                           "gas.momentum_predictor = \"off\", a smaller [gas] dt, or cells no thinner than u dt",
+                           last.momentumDominance, last.dominantCell, at.x(), at.y(), at.z());
+    });
     state.summaryValues["gas.max_velocity_m_s"] = [&run] { return run.solver.state().velocity.rowwise().norm().maxCoeff(); };
     state.memory.push_back({"gas", [&run] { return run.solver.memoryBytes(); }});
     // The solver's fields and the run statistics the summary reports (so that a restarted run's summary
@@ -78,12 +90,14 @@ std::vector<graph::Task> makeGasTasks(const CaseParams& params, graph::Simulatio
              graph::checkpoint::write(out, run.worstImbalance);
              graph::checkpoint::write<std::int64_t>(out, run.pressureIterations);
              graph::checkpoint::write<std::int64_t>(out, run.steps);
+             graph::checkpoint::write(out, run.maxDominance);
          },
          [&run](std::istream& in) {
              run.solver.loadCheckpoint(in);
              run.worstImbalance = graph::checkpoint::read<double>(in);
              run.pressureIterations = static_cast<long>(graph::checkpoint::read<std::int64_t>(in));
              run.steps = static_cast<long>(graph::checkpoint::read<std::int64_t>(in));
+             run.maxDominance = graph::checkpoint::read<double>(in);
              run.publish();
          }});
 
@@ -136,6 +150,7 @@ std::vector<graph::Task> makeGasTasks(const CaseParams& params, graph::Simulatio
         ++run.steps;
         run.pressureIterations += run.last.pressureIterations;
         run.worstImbalance = std::max(run.worstImbalance, run.last.continuityGlobal);
+        run.maxDominance = std::max(run.maxDominance, run.last.momentumDominance);
         const VectorField& u = run.solver.state().velocity;
         if (!u.allFinite())
             throw InstabilityError(fmt::format("gas step {} at t = {:.6g} s: non-finite gas velocity (check [gas] dt against "

@@ -11,6 +11,7 @@
 // orthogonal only, first order on non-orthogonal faces.
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "engine/gas/BiCgStab.hpp"
 #include "engine/gas/ConvectionScheme.hpp"
@@ -29,7 +30,7 @@ void GasSolver::computeVelocityGradients() {
     }
 }
 
-void GasSolver::assembleMomentum(double dt, const TimeWeights& weights) {
+void GasSolver::assembleMomentum(double dt, const TimeWeights& weights, GasStepReport& report) {
     const mesh::Mesh& m = *mesh_;
     const double rho = settings_.density, viscosity = settings_.viscosity;
     const double* faceViscosity = turbulence_ ? turbulence_->fields().faceViscosity.data() : nullptr;
@@ -63,9 +64,13 @@ void GasSolver::assembleMomentum(double dt, const TimeWeights& weights) {
 
     const bool modelB = settings_.model == MomentumModel::B;
     const double alpha = settings_.velocityRelaxation;
+    std::vector<double> dominance(static_cast<std::size_t>(m.nCells()));
     parallelFor(m.nCells(), [&](std::int64_t c) {
         const double volume = m.cellVolumes[c];
-        double diagonal = rho * weights.current * state_.voidage[c] * volume / dt + state_.exchangeCoefficient[c] * volume;
+        // What the diagonal holds besides the face coefficients; with continuity met it is the diagonal
+        // minus the sum of the neighbour coefficients, and always positive.
+        const double ownTerms = rho * weights.current * state_.voidage[c] * volume / dt + state_.exchangeCoefficient[c] * volume;
+        double diagonal = ownTerms;
         Vec3 source = rho * volume / dt *
                           (weights.old * state_.voidageOld[c] * state_.velocityOld.row(c).transpose() -
                            weights.oldOld * state_.voidageOldOld[c] * state_.velocityOldOld.row(c).transpose()) +
@@ -102,7 +107,13 @@ void GasSolver::assembleMomentum(double dt, const TimeWeights& weights) {
         }
         momentum_.diagonal[c] = diagonal;
         momentumSource_.row(c) = source.transpose();
+        dominance[c] = diagonal / ownTerms;
     });
+    // The first largest: the same for any thread count.
+    if (dominance.empty()) return;
+    const auto largest = std::max_element(dominance.begin(), dominance.end());
+    report.momentumDominance = *largest;
+    report.dominantCell = static_cast<long>(largest - dominance.begin());
 }
 
 void GasSolver::solveMomentum(GasStepReport& report) {

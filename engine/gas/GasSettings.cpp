@@ -26,6 +26,7 @@ GasSettings GasSettings::fromParams(const GasParams& params, const Vector3& grav
     settings.velocityUpdate = params.velocityUpdate == "face_flux" || (params.velocityUpdate == "auto" && coupled)
                                   ? VelocityUpdate::FaceFlux
                                   : VelocityUpdate::CellGradient;
+    settings.momentumPredictor = params.momentumPredictor == "on";
     settings.timeScheme = params.timeScheme == "bdf2" ? TimeScheme::Bdf2 : TimeScheme::Euler;
     settings.correctors = params.correctors;
     settings.outerCorrectors = params.outerCorrectors;

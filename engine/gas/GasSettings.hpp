@@ -38,6 +38,13 @@ enum class VelocityUpdate { CellGradient, FaceFlux };
 // (RealizableKEpsilon.hpp) with standard wall functions.
 enum class TurbulenceModel { Laminar, RealizableKEpsilon };
 
+// Largest diagonal of the momentum matrix over its time and exchange terms (ρ ε V / Δt + K V) above which
+// a divergence is put down to the step (a Courant or diffusion number of several): PISO's splitting error
+// grows with it. Measured: fluidized-bed cases run at 1.0–1.6, parcels twice and three times their
+// tetrahedra at 15 and 24 (stable), 0.05 mm prism layers under 5 mm ones at 53–333 (diverge within 11
+// steps with PISO, run with outer iterations or without the predictor; tests/stability/test_bad_cell_shapes.cpp).
+constexpr double kHighMomentumDominance = 5.0;
+
 struct GasSettings {
     double density = 1.184;           // [kg/m3]
     double viscosity = 1.855e-5;      // [Pa s]
@@ -50,7 +57,7 @@ struct GasSettings {
     int nonOrthogonalCorrectors = 1;   // extra pressure solves for the deferred non-orthogonal part
     double velocityRelaxation = 1.0;   // implicit under-relaxation of the momentum equation (Patankar)
     double pressureRelaxation = 1.0;
-    bool momentumPredictor = true;
+    bool momentumPredictor = true;    // PISO (Issa 1986) solves momentum before the pressure correctors
     GradientChoice gradient = GradientChoice::Auto;
     VelocityUpdate velocityUpdate = VelocityUpdate::CellGradient;
     SolverControl pressureSolver{1e-10, 5000};

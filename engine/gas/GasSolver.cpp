@@ -194,7 +194,7 @@ GasStepReport GasSolver::advance(double dt) {
     else pressureCoefficient_.setOnes();
     updateBoundaryConditions();
     for (int outer = 0; outer < settings_.outerCorrectors; ++outer) {
-        assembleMomentum(dt, weights);
+        assembleMomentum(dt, weights, report);
         if (settings_.momentumPredictor) solveMomentum(report);
         for (int corrector = 0; corrector < settings_.correctors; ++corrector) correctPressure(dt, weights, report);
     }

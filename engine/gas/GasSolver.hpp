@@ -30,6 +30,10 @@ struct GasStepReport {
     double pressureResidual = 0.0;   // initial residual of the last pressure solve
     double pressureFinalResidual = 0.0;
     bool converged = true;           // every linear solve reached its tolerance
+    // Largest momentum diagonal over its time and exchange terms (ρ ε V / Δt + K V) in the step's last
+    // outer iteration, and its cell: a Courant and diffusion number (GasSettings.hpp, kHighMomentumDominance).
+    double momentumDominance = 1.0;
+    long dominantCell = 0;
     // Flux scale: boundary flux + V |d(eps)/dt| + 1e-5 V_domain / dt (GasSolver::advance) [m3/s].
     double continuityGlobal = 0.0;   // |sum over cells of the mass imbalance| / flux scale
     double continuityLocal = 0.0;    // sum over cells of |imbalance| / flux scale
@@ -84,7 +88,8 @@ private:
     TimeWeights timeWeights() const;
     void updateFaceVoidage();
     void updateBoundaryConditions();
-    void assembleMomentum(double dt, const TimeWeights& weights);
+    // Sets report.momentumDominance and dominantCell from the assembled matrix.
+    void assembleMomentum(double dt, const TimeWeights& weights, GasStepReport& report);
     void solveMomentum(GasStepReport& report);
     void correctPressure(double dt, const TimeWeights& weights, GasStepReport& report);
     void computeVelocityGradients();

@@ -48,6 +48,7 @@ struct GasParams {
     std::string gradient = "auto";        // auto | linear | quadratic
     std::string velocityUpdate = "auto";  // auto | cell_gradient | face_flux
     std::string timeScheme = "euler";     // euler | bdf2
+    std::string momentumPredictor = "on";  // on | off
     int correctors = 2;                // PISO pressure correctors
     int outerCorrectors = 1;           // > 1 (with relaxation < 1): SIMPLE/PIMPLE outer iterations
     int nonOrthogonalCorrectors = 1;

@@ -2,6 +2,9 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <string>
+
+#include "mesh/InputError.hpp"
 
 namespace cgdem::graph {
 
@@ -64,7 +67,14 @@ void Simulation::run(double endTime, const std::function<void(const StepContext&
         context.step = state_.step;
         context.time = state_.step * stepping_.couplingDt;
         context.dt = stepping_.couplingDt;
-        graph_.step(context);
+        try {
+            graph_.step(context);
+        } catch (const InstabilityError& error) {
+            std::string message = error.what();
+            for (const auto& cause : state_.instabilityCauses)
+                if (const std::string sentence = cause(); !sentence.empty()) message += "; likely cause: " + sentence;
+            throw InstabilityError(message);
+        }
         ++state_.step;
         state_.time = state_.step * stepping_.couplingDt;
         if (afterStep) afterStep(context);

@@ -50,6 +50,11 @@ struct SimulationState {
     std::map<std::string, std::function<double()>> summaryValues;
     std::map<std::string, std::function<long long()>> summaryCounts;   // integers (parcel counts, ...)
 
+    // What a subsystem knows may make a run diverge, from its current state: each returns a sentence, or
+    // nothing if it does not apply. Simulation::run appends them to the message of an InstabilityError, so
+    // the error says why (the check that failed is often far from the cause).
+    std::vector<std::function<std::string()>> instabilityCauses;
+
     // Each subsystem reports its heap bytes under a name ("mesh", "parcels", "gas", ...) for the summary.
     struct MemoryReporter {
         std::string name;
