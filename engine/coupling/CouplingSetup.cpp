@@ -43,6 +43,10 @@ CouplingSystem& couplingSystemOf(const CaseParams& params, graph::SimulationStat
     state.summaryCounts["health.clamped_voidage_cells"] = [&coupling] { return coupling.clampedCellsTotal(); };
     state.summaryCounts["coupling.clamped_cells_last_step"] = [&coupling] { return coupling.clampedCells(); };
     state.summaryCounts["coupling.spread_cells_last_step"] = [&coupling] { return coupling.spreadCells(); };
+    state.summaryValues["coupling.max_parcel_to_cell_volume"] = [&coupling, &dem] {
+        return coupling.largestParcelToCell(dem.parcels).volumeRatio;
+    };
+    state.instabilityCauses.push_back([&coupling, &dem] { return coupling.instabilityCause(dem.parcels); });
     state.summaryValues["coupling.min_voidage_unclamped"] = [&coupling] { return coupling.minVoidageSeen(); };
     // |charged to the gas + received by the parcels| over the run, relative to the summed predicted impulses.
     state.summaryValues["coupling.drag_momentum_mismatch"] = [&coupling] {

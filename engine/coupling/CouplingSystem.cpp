@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include <fmt/format.h>
 #include <tbb/parallel_for.h>
 
 #include "engine/coupling/ClusterSmoothing.hpp"
@@ -74,6 +75,28 @@ void CouplingSystem::mapVoidage(const dem::ParcelArrays& parcels) {
     spreadCells_ = mapping.spreadCells;
     if (settings_.voidageRate == VoidageRate::SolidsFlux)
         volumeRate_ = coupling::voidageVolumeRate(*mesh_, cellSolidsFlux(solids_.size(), parcels));
+}
+
+CouplingSystem::LargestParcel CouplingSystem::largestParcelToCell(const dem::ParcelArrays& parcels) const {
+    LargestParcel largest;
+    for (std::size_t i = 0; i < parcels.size(); ++i) {
+        if (parcels.cell[i] < 0) continue;
+        const double r = parcels.radius[i];
+        const double ratio = 4.0 / 3.0 * M_PI * r * r * r / mesh_->cellVolumes[parcels.cell[i]];
+        if (ratio > largest.volumeRatio) largest = {ratio, 2.0 * r};
+    }
+    return largest;
+}
+
+std::string CouplingSystem::instabilityCause(const dem::ParcelArrays& parcels) const {
+    if (settings_.smoothing != Smoothing::None) return {};
+    const LargestParcel largest = largestParcelToCell(parcels);
+    if (largest.volumeRatio < kLargeParcelToCellVolume) return {};
+    return fmt::format("parcels up to {:.3g} times the volume of the cell holding their centre with coupling.smoothing = "
+                       "\"none\": the voidage jumps between cells much smaller than a parcel, which the gas cannot "
+                       "resolve; smooth it over a few parcel diameters (coupling.smoothing = \"diffusion\" with "
+                       "coupling.bandwidth = {:.3g} m, or \"cell_clusters\") or use cells no smaller than the parcels",
+                       largest.volumeRatio, 2.0 * largest.diameter);
 }
 
 void CouplingSystem::smooth() {

@@ -10,6 +10,7 @@
 #include <iosfwd>
 #include <memory>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "engine/coupling/DiffusionSmoothing.hpp"
@@ -121,6 +122,15 @@ public:
     long long clampedCellsTotal() const { return clampedTotal_; }  // over the run
     long long spreadCells() const { return spreadCells_; }
     double minVoidageSeen() const { return minVoidageSeen_; }      // smallest ε before clamping, over the run
+    // Largest parcel volume over the volume of the cell holding its centre, and that parcel's diameter [m].
+    struct LargestParcel {
+        double volumeRatio = 0.0;
+        double diameter = 0.0;
+    };
+    LargestParcel largestParcelToCell(const dem::ParcelArrays& parcels) const;
+    // Why these parcels may make the gas unstable (empty if nothing stands out), for
+    // SimulationState::instabilityCauses: parcels far larger than their cells with no smoothing.
+    std::string instabilityCause(const dem::ParcelArrays& parcels) const;
     // Drag momentum over the run [N s]: charged to the gas (Σ V (S − K u^{n+1}) Δt) and received by the
     // parcels (Σ ∫ K (u − v) dt of their sub-steps). They differ by the semi-implicit lag of the gas side
     // (−K (u^{n+1} − u^n)) and by the sub-steps' departure from the single-step prediction; both vanish in
@@ -161,5 +171,11 @@ private:
     long long clampedCells_ = 0, clampedTotal_ = 0, spreadCells_ = 0;
     double minVoidageSeen_ = 1.0;
 };
+
+// Parcel-to-cell volume ratio from which unsmoothed voidage is named as a likely cause of a divergence:
+// parcels twice their (tetrahedral) cells run unsmoothed (tests/stability/test_coupled_hard_cases.cpp),
+// 3 mm parcels over 0.05 mm prism layers (ratio 4e4) diverge within 6 gas steps at any gas time step and
+// run with diffusion smoothing of 6 mm (tests/stability/test_bad_cell_shapes.cpp).
+constexpr double kLargeParcelToCellVolume = 10.0;
 
 } // namespace cgdem::coupling

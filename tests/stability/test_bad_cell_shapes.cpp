@@ -30,6 +30,7 @@
 #include <vector>
 
 #include "StabilityRun.hpp"
+#include "engine/gas/GasSettings.hpp"
 #include "mesh/BoxMesh.hpp"
 #include "mesh/MeshBuilder.hpp"
 #include "mesh/MeshQuality.hpp"
@@ -370,10 +371,24 @@ std::string prismGeo(double triangle, const std::string& layers) {
            "Physical Surface(\"walls\") = {out[2], out[3], out[4], out[5]};\nPhysical Volume(\"bed\") = {out[1]};\n";
 }
 
-stability::Watch runPrisms(const std::string& name, double triangle, const std::string& layers, double inlet, int parcels) {
+// The gas's largest speed and largest momentum dominance (GasStepReport::momentumDominance) over a run.
+struct GasWatch {
+    double maxSpeed = 0.0;
+    double maxDominance = 0.0;
+};
+
+stability::Watch runPrisms(const std::string& name, double triangle, const std::string& layers, double inlet, int parcels,
+                           const std::vector<std::string>& overrides = {}, GasWatch* gas = nullptr) {
     const auto dir = stability::writeCase(name, coupledCase("prisms.geo", kPrismWidth, kPrismHeight, inlet, parcels, 0.05));
     std::ofstream(dir / "prisms.geo") << prismGeo(triangle, layers);
-    return stability::run(dir);
+    GasWatch seen;
+    auto w = stability::run(dir, overrides, [&](const graph::SimulationState& state) {
+        seen.maxSpeed = std::max(seen.maxSpeed, stability::summaryValue(state, "gas.max_velocity_m_s"));
+        seen.maxDominance = stability::summaryValue(state, "gas.max_momentum_dominance");
+    });
+    std::printf("[%s gas] max speed %.3g m/s, momentum dominance up to %.3g\n", name.c_str(), seen.maxSpeed, seen.maxDominance);
+    if (gas) *gas = seen;
+    return w;
 }
 
 void prismsRun(const std::string& name, double triangle, const std::string& layers, double minEdgeAspect, double inlet) {
@@ -398,12 +413,58 @@ void prismsRun(const std::string& name, double triangle, const std::string& laye
 } // namespace
 
 // Pancakes: 40 layers of 0.05 mm over the first 2 mm under 5 mm triangles (edge aspect about 100), then 19
-// layers of 5 mm. The bottom parcels (3 mm) sit across all 40 thin layers, each parcel 10^4 times a thin cell.
-// DISABLED: a known failure, open. The gas alone diverges on this mesh (340 m/s at step 11 from a 2 m/s
-// inlet; as a pure-CFD case at dt 1e-3 and 1e-4 alike after about 8 ms of simulated time, also at 0.1 m/s),
-// though its quality figures are mild (non-orthogonality 10°, skewness 0.16, cell determinant 0.006); stacks
-// of 10 or 20 such layers, or layers graded from 0.05 mm, run. Enable it with the fix.
-TEST(BadCellShapes, DISABLED_ThinPrismLayersUnderTheBedRun) { prismsRun("thin_prisms", 0.005, "{40, 19}, {0.02, 1}", 50.0, 2.0); }
+// layers of 5 mm. The bottom parcels (3 mm) sit across all 40 thin layers, each parcel 4e4 times a thin cell.
+// The quality figures are mild (non-orthogonality 10°, skewness 0.16, cell determinant 0.006), but the gas
+// crosses a thin layer 40 times per step (2 m/s, dt 1 ms): PISO diverges within 11 steps (at dt 1e-3 and
+// 1e-4 alike, at 2 to 6 correctors), and the run stops naming that cause and the remedies. Outer iterations
+// with relaxation (PIMPLE), or no momentum predictor, keep the gas bounded. With the parcels and no
+// smoothing the voidage jumps between cells 1/4e4 of a parcel and the gas diverges even so (at any dt,
+// corrector count, scheme or voidage model tried): the run stops naming the parcel-to-cell volume ratio and
+// what to smooth. Smoothed over 6 mm (two parcel diameters) it runs.
+TEST(BadCellShapes, ThinPrismLayersUnderTheBedRunWithTheirRemediesAndAreExplainedWithout) {
+    const double triangle = 0.005, inlet = 2.0;
+    const std::string layers = "{40, 19}, {0.02, 1}";
+    const auto dir = stability::writeCase("thin_prisms_mesh", coupledCase("prisms.geo", kPrismWidth, kPrismHeight, inlet, 0, 0.05));
+    std::ofstream(dir / "prisms.geo") << prismGeo(triangle, layers);
+    {
+        const auto m = io::loadCaseMesh(io::loadConfig(dir / "case.toml", {}));
+        for (auto t : m->cellTypes) ASSERT_EQ(t, mesh::CellType::Prism);
+        const MeshShapes shapes = measure(*m);
+        printShapes("thin_prisms mesh", shapes, m->nCells());
+        EXPECT_GT(shapes.maxEdgeAspect, 50.0);
+    }
+    const std::vector<std::string> pimple = {"gas.outer_correctors=3", "gas.velocity_relaxation=0.7"};
+    // The gas alone, PISO as configured by default: refused, saying why.
+    const auto piso = runPrisms("thin_prisms_piso", triangle, layers, inlet, 0);
+    EXPECT_NE(piso.refusal.find("likely cause: the gas crosses cells much thinner than it moves in a step"), std::string::npos)
+        << piso.refusal;
+    EXPECT_NE(piso.refusal.find("gas.outer_correctors"), std::string::npos) << piso.refusal;
+    // With either remedy the message names: stable, the gas near its inlet speed.
+    for (const auto& [label, overrides] :
+         std::vector<std::pair<std::string, std::vector<std::string>>>{{"pimple", pimple}, {"no_predictor", {"gas.momentum_predictor=\"off\""}}}) {
+        GasWatch gas;
+        const auto w = runPrisms("thin_prisms_" + label, triangle, layers, inlet, 0, overrides, &gas);
+        stability::expectStable(w, kMinVoidage, speedBound(kPrismHeight, inlet));
+        EXPECT_GT(gas.maxDominance, gas::kHighMomentumDominance) << label << ": the case is as hard as it claims";
+        EXPECT_LT(gas.maxSpeed, 3.0 * inlet) << label << ": a developing laminar flow peaks near twice the mean speed";
+    }
+    // 300 parcels, unsmoothed, without the predictor: refused, naming the parcels as the cause and the remedy.
+    const std::vector<std::string> noPredictor = {"gas.momentum_predictor=\"off\""};
+    const auto unsmoothed = runPrisms("thin_prisms_unsmoothed", triangle, layers, inlet, 300, noPredictor);
+    EXPECT_NE(unsmoothed.refusal.find("likely cause: parcels up to"), std::string::npos) << unsmoothed.refusal;
+    EXPECT_NE(unsmoothed.refusal.find("coupling.smoothing"), std::string::npos) << unsmoothed.refusal;
+    EXPECT_EQ(unsmoothed.lost, 0);
+    // Smoothed by diffusion over two parcel diameters: stable, none lost, the gas bounded. Its peak speed is
+    // noisy in the thin cells under the bed, where the parcels' voidage changes fastest: 9.5 m/s measured
+    // without the predictor, 22 m/s with PIMPLE, against 2.8 m/s interstitial in the bed.
+    std::vector<std::string> smoothing = noPredictor;
+    smoothing.insert(smoothing.end(), {"coupling.smoothing=\"diffusion\"", "coupling.bandwidth=0.006"});
+    GasWatch gas;
+    const auto smoothed = runPrisms("thin_prisms_smoothed", triangle, layers, inlet, 300, smoothing, &gas);
+    stability::expectStable(smoothed, kMinVoidage, speedBound(kPrismHeight, inlet));
+    EXPECT_EQ(smoothed.parcels, 300) << "nothing leaves in 50 ms";
+    EXPECT_LT(gas.maxSpeed, 6.0 * inlet);
+}
 
 // Needles: 1 mm triangles in 2 layers of 50 mm (edge aspect 50 and more): the parcels are three cells wide.
 TEST(BadCellShapes, TallPrismNeedlesRun) { prismsRun("tall_prisms", 0.001, "2", 50.0, 2.0); }
