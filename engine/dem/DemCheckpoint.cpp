@@ -102,16 +102,29 @@ void DemSystem::loadCheckpoint(std::istream& in) {
     wallOverlapRelative_ = ck::read<double>(in);
     column::read(in, oldIds_);
     neighbours.loadCheckpoint(in, n);
+    // Each pair column holds one entry per pair if this scene uses it and none otherwise, as resizePairs
+    // makes them: the pair pass and the next rebuild's history transfer index them by pair unchecked, so
+    // a column of another length (a checkpoint edited, or one of a scene with other features) is refused.
     const std::size_t nPairs = neighbours.pairCount();
-    readOptional(in, pairs.tangentialSpring, nPairs, "pairs.tangential_spring");
-    readOptional(in, pairs.rollingSpring, nPairs, "pairs.rolling_spring");
-    readOptional(in, pairs.force, nPairs, "pairs.force");
-    readOptional(in, pairs.torqueFirst, nPairs, "pairs.torque_first");
-    readOptional(in, pairs.torqueSecond, nPairs, "pairs.torque_second");
-    readOptional(in, pairs.normal, nPairs, "pairs.normal");
-    readOptional(in, pairs.normalForce, nPairs, "pairs.normal_force");
-    readOptional(in, pairs.normalStiffness, nPairs, "pairs.normal_stiffness");
-    readOptional(in, pairs.rollingTorque, nPairs, "pairs.rolling_torque");
+    const bool rotation = parcels.rotation, rolling = rolling_ != nullptr;
+    const bool rollingHistory = rolling && rolling_->needsHistory();
+    auto pairColumn = [&](auto& values, bool used, const char* what) {
+        column::read(in, values);
+        const std::size_t expected = used ? nPairs : 0;
+        if (values.size() != expected)
+            throw std::runtime_error(fmt::format("DEM column '{}' holds {} entries, expected {} ({} pairs; rotation {}, rolling "
+                                                 "model {})", what, values.size(), expected, nPairs, rotation ? "on" : "off",
+                                                 rolling ? rolling_->name() : std::string("none")));
+    };
+    pairColumn(pairs.tangentialSpring, true, "pairs.tangential_spring");
+    pairColumn(pairs.rollingSpring, rollingHistory, "pairs.rolling_spring");
+    pairColumn(pairs.force, true, "pairs.force");
+    pairColumn(pairs.torqueFirst, rotation, "pairs.torque_first");
+    pairColumn(pairs.torqueSecond, rotation, "pairs.torque_second");
+    pairColumn(pairs.normal, rolling, "pairs.normal");
+    pairColumn(pairs.normalForce, rolling, "pairs.normal_force");
+    pairColumn(pairs.normalStiffness, rolling, "pairs.normal_stiffness");
+    pairColumn(pairs.rollingTorque, rolling, "pairs.rolling_torque");
     if (counters.inserted - counters.exited - counters.lost != static_cast<long long>(n))
         throw std::runtime_error(fmt::format("DEM counters inserted {} - exited {} - lost {} do not balance {} parcels",
                                              counters.inserted, counters.exited, counters.lost, n));

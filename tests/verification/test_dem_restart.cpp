@@ -143,6 +143,23 @@ TEST(DemRestart, TruncatedOrUnbalancedSectionsAreRefused) {
         std::istringstream in(bytes.substr(0, keep), std::ios::binary);
         EXPECT_THROW(dem.loadCheckpoint(in), std::runtime_error) << "accepted " << keep << " of " << bytes.size() << " bytes";
     }
+    // A pair column emptied (as a checkpoint of the scene without rolling resistance holds it) while pairs
+    // exist: refused by name, never read past by the pair pass.
+    simulation.run(0.02);
+    ASSERT_GT(dem.neighbours.pairCount(), 0u);
+    const auto rollingSpring = dem.pairs.rollingSpring;
+    dem.pairs.rollingSpring.clear();
+    std::ostringstream emptied(std::ios::binary);
+    dem.saveCheckpoint(emptied);
+    std::istringstream emptiedIn(emptied.str(), std::ios::binary);
+    try {
+        dem.loadCheckpoint(emptiedIn);
+        ADD_FAILURE() << "a checkpoint without the rolling springs of its pairs was accepted";
+    } catch (const std::runtime_error& error) {
+        EXPECT_NE(std::string(error.what()).find("DEM column 'pairs.rolling_spring' holds 0 entries, expected"), std::string::npos)
+            << error.what();
+    }
+    dem.pairs.rollingSpring = rollingSpring;
     dem.counters.inserted += 1;   // the counters no longer balance the parcels present
     std::ostringstream unbalanced(std::ios::binary);
     dem.saveCheckpoint(unbalanced);
