@@ -172,10 +172,11 @@ private:
     double minVoidageSeen_ = 1.0;
 };
 
-// Parcel-to-cell volume ratio from which unsmoothed voidage is named as a likely cause of a divergence:
-// parcels twice their (tetrahedral) cells run unsmoothed (tests/stability/test_coupled_hard_cases.cpp),
-// 3 mm parcels over 0.05 mm prism layers (ratio 4e4) diverge within 6 gas steps at any gas time step and
-// run with diffusion smoothing of 6 mm (tests/stability/test_bad_cell_shapes.cpp).
+// Parcel-to-cell volume ratio from which unsmoothed voidage is named as a likely cause of a divergence (a
+// hint in the message only, never a refusal of its own): parcels twice the size of their tetrahedra (volume
+// ratio up to 28) run unsmoothed (tests/stability/test_coupled_hard_cases.cpp); 3 mm parcels over 0.05 mm
+// prism layers (ratio 22–39) diverge within 6 gas steps at any gas time step and run with diffusion
+// smoothing of 6 mm (tests/stability/test_bad_cell_shapes.cpp).
 constexpr double kLargeParcelToCellVolume = 10.0;
 
 } // namespace cgdem::coupling

@@ -67,8 +67,8 @@ void GasSolver::assembleMomentum(double dt, const TimeWeights& weights, GasStepR
     std::vector<double> dominance(static_cast<std::size_t>(m.nCells()));
     parallelFor(m.nCells(), [&](std::int64_t c) {
         const double volume = m.cellVolumes[c];
-        // What the diagonal holds besides the face coefficients; with continuity met it is the diagonal
-        // minus the sum of the neighbour coefficients, and always positive.
+        // The diagonal's time and exchange terms: positive, and what it would be without the faces, so the
+        // diagonal over them measures how far convection and diffusion dominate (GasStepReport).
         const double ownTerms = rho * weights.current * state_.voidage[c] * volume / dt + state_.exchangeCoefficient[c] * volume;
         double diagonal = ownTerms;
         Vec3 source = rho * volume / dt *

@@ -391,17 +391,19 @@ stability::Watch runPrisms(const std::string& name, double triangle, const std::
     return w;
 }
 
-void prismsRun(const std::string& name, double triangle, const std::string& layers, double minEdgeAspect, double inlet) {
-    const auto dir = stability::writeCase(name + "_mesh", coupledCase("prisms.geo", kPrismWidth, kPrismHeight, inlet, 0, 0.05));
+// The case is the one it claims: prisms only, as stretched as stated.
+void expectPrismMesh(const std::string& name, double triangle, const std::string& layers, double minEdgeAspect) {
+    const auto dir = stability::writeCase(name + "_mesh", coupledCase("prisms.geo", kPrismWidth, kPrismHeight, 1.0, 0, 0.05));
     std::ofstream(dir / "prisms.geo") << prismGeo(triangle, layers);
-    {
-        // The case is the one it claims: prisms only, as stretched as stated.
-        const auto m = io::loadCaseMesh(io::loadConfig(dir / "case.toml", {}));
-        for (auto t : m->cellTypes) ASSERT_EQ(t, mesh::CellType::Prism);
-        const MeshShapes shapes = measure(*m);
-        printShapes(name + " mesh", shapes, m->nCells());
-        EXPECT_GT(shapes.maxEdgeAspect, minEdgeAspect);
-    }
+    const auto m = io::loadCaseMesh(io::loadConfig(dir / "case.toml", {}));
+    for (auto t : m->cellTypes) ASSERT_EQ(t, mesh::CellType::Prism);
+    const MeshShapes shapes = measure(*m);
+    printShapes(name + " mesh", shapes, m->nCells());
+    EXPECT_GT(shapes.maxEdgeAspect, minEdgeAspect);
+}
+
+void prismsRun(const std::string& name, double triangle, const std::string& layers, double minEdgeAspect, double inlet) {
+    expectPrismMesh(name, triangle, layers, minEdgeAspect);
     // Zero parcels (the gas alone in the coupled scene), then 300, as for the slivers.
     const auto gas = runPrisms(name + "_no_parcels", triangle, layers, inlet, 0);
     stability::expectStable(gas, kMinVoidage, speedBound(kPrismHeight, inlet));
@@ -413,26 +415,19 @@ void prismsRun(const std::string& name, double triangle, const std::string& laye
 } // namespace
 
 // Pancakes: 40 layers of 0.05 mm over the first 2 mm under 5 mm triangles (edge aspect about 100), then 19
-// layers of 5 mm. The bottom parcels (3 mm) sit across all 40 thin layers, each parcel 4e4 times a thin cell.
+// layers of 5 mm. The bottom parcels (3 mm) sit across all 40 thin layers, each parcel up to 40 times the
+// volume of a thin cell (22–39 measured in the cell holding a centre).
 // The quality figures are mild (non-orthogonality 10°, skewness 0.16, cell determinant 0.006), but the gas
 // crosses a thin layer 40 times per step (2 m/s, dt 1 ms): PISO diverges within 11 steps (at dt 1e-3 and
 // 1e-4 alike, at 2 to 6 correctors), and the run stops naming that cause and the remedies. Outer iterations
 // with relaxation (PIMPLE), or no momentum predictor, keep the gas bounded. With the parcels and no
-// smoothing the voidage jumps between cells 1/4e4 of a parcel and the gas diverges even so (at any dt,
+// smoothing the voidage jumps between cells a fortieth of a parcel and the gas diverges even so (at any dt,
 // corrector count, scheme or voidage model tried): the run stops naming the parcel-to-cell volume ratio and
 // what to smooth. Smoothed over 6 mm (two parcel diameters) it runs.
 TEST(BadCellShapes, ThinPrismLayersUnderTheBedRunWithTheirRemediesAndAreExplainedWithout) {
     const double triangle = 0.005, inlet = 2.0;
     const std::string layers = "{40, 19}, {0.02, 1}";
-    const auto dir = stability::writeCase("thin_prisms_mesh", coupledCase("prisms.geo", kPrismWidth, kPrismHeight, inlet, 0, 0.05));
-    std::ofstream(dir / "prisms.geo") << prismGeo(triangle, layers);
-    {
-        const auto m = io::loadCaseMesh(io::loadConfig(dir / "case.toml", {}));
-        for (auto t : m->cellTypes) ASSERT_EQ(t, mesh::CellType::Prism);
-        const MeshShapes shapes = measure(*m);
-        printShapes("thin_prisms mesh", shapes, m->nCells());
-        EXPECT_GT(shapes.maxEdgeAspect, 50.0);
-    }
+    expectPrismMesh("thin_prisms", triangle, layers, 50.0);
     const std::vector<std::string> pimple = {"gas.outer_correctors=3", "gas.velocity_relaxation=0.7"};
     // The gas alone, PISO as configured by default: refused, saying why.
     const auto piso = runPrisms("thin_prisms_piso", triangle, layers, inlet, 0);
