@@ -3,6 +3,9 @@
 // at 1 and 2 threads with the share of each phase. Small defaults; the reference figures need
 //   bench_dem_bed --parcels 100000 --height 0.30 --settle 0.5 --steps 2000
 // Options: --parcels N --width W --height H --settle SECONDS --steps N --dt SECONDS --threads-max N
+//          --fill random|lattice [--solids PHI]: random sequential addition over the whole box (default), or a
+//          jittered fcc lattice of solids fraction PHI (default 0.4) from the floor up, which starts closer to
+//          the settled bed (the reference bed settles in about 0.25 s from a lattice instead of 0.5 s).
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -26,6 +29,8 @@ int main(int argc, char** argv) {
     std::size_t parcels = 5000, steps = 200;
     double width = 0.05, height = 0.05, settle = 0.1, dt = 1e-5;
     int threadsMax = 2;
+    std::string fill = "random";
+    double solids = 0.4;
     for (int a = 1; a + 1 < argc; a += 2) {
         const std::string key = argv[a];
         const char* value = argv[a + 1];
@@ -36,6 +41,8 @@ int main(int argc, char** argv) {
         else if (key == "--settle") settle = std::atof(value);
         else if (key == "--dt") dt = std::atof(value);
         else if (key == "--threads-max") threadsMax = std::atoi(value);
+        else if (key == "--fill") fill = value;
+        else if (key == "--solids") solids = std::atof(value);
         else { std::fprintf(stderr, "unknown option %s\n", key.c_str()); return 1; }
     }
     mesh::BoxSpec spec;
@@ -57,8 +64,10 @@ int main(int argc, char** argv) {
     DemSystem dem(s);
     WallContacts walls(dem, surface);
     const double d = 1.52e-3;
-    fillBox(dem, {Vec3::Zero(), Vec3(width, width, height)}, parcels, d, 1);
-    std::printf("filled %zu parcels; settling %.3g s at dt %.3g s\n", dem.parcels.size(), settle, dt);
+    if (fill == "lattice") fillLattice(dem, {Vec3::Zero(), Vec3(width, width, height)}, parcels, d, solids, 1);
+    else if (fill == "random") fillBox(dem, {Vec3::Zero(), Vec3(width, width, height)}, parcels, d, 1);
+    else { std::fprintf(stderr, "--fill %s: expected random or lattice\n", fill.c_str()); return 1; }
+    std::printf("filled %zu parcels (%s); settling %.3g s at dt %.3g s\n", dem.parcels.size(), fill.c_str(), settle, dt);
     for (long k = 0; k * dt < settle; ++k) dem.step(dt, k);
     const double contacts = [&] {
         std::size_t n = 0;
