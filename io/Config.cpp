@@ -429,7 +429,7 @@ MeshParams readMesh(Section& section) {
     return mesh;
 }
 
-BoundaryParams readBoundary(Section& section) {
+BoundaryParams readBoundary(Section& section, bool hasParticles) {
     BoundaryParams boundary;
     boundary.name = section.path().substr(section.path().find('.') + 1);
     boundary.type = section.take<std::string>("type");
@@ -437,7 +437,17 @@ BoundaryParams readBoundary(Section& section) {
     boundary.normalVelocity = section.takeOptional<double>("normal_velocity");
     boundary.massFlow = section.takeOptional<double>("mass_flow");
     boundary.pressure = section.take<double>("pressure");
+    boundary.wallYoungsModulus = section.takeOptional<double>("youngs_modulus");
+    boundary.wallPoissonRatio = section.takeOptional<double>("poisson_ratio");
+    boundary.wallRestitution = section.takeOptional<double>("restitution");
+    boundary.wallFriction = section.takeOptional<double>("friction");
+    boundary.wallRollingFriction = section.takeOptional<double>("rolling_friction");
     boundary.line = section.line();
+    if (!hasParticles)
+        for (const char* wallKey : {"youngs_modulus", "poisson_ratio", "restitution", "friction", "rolling_friction"})
+            if (section.given(wallKey))
+                fail(section.whereKey(wallKey), fmt::format("{}: a parcel-wall contact property, but the case has no "
+                                                            "[particles] section", section.dotted(wallKey)));
     section.expectAllTaken();
     if (boundary.type == "velocity_inlet" && boundary.velocity.has_value() == boundary.normalVelocity.has_value())
         fail(section.where(), fmt::format("[{}] of type velocity_inlet needs exactly one of 'velocity' (vector) or "
@@ -470,10 +480,10 @@ GasParams readGas(Section& section) {
     return gas;
 }
 
-ParticleParams readParticles(Section& section) {
+ParticleParams readParticles(Section& section, std::vector<Section>& classSections) {
     ParticleParams particles;
     particles.density = section.take<double>("density");
-    particles.diameter = section.take<double>("diameter");
+    particles.diameter = section.takeOptional<double>("diameter").value_or(0.0);
     particles.sizeDistribution = section.take<std::string>("size_distribution");
     particles.diameterIs = section.take<std::string>("diameter_is");
     particles.distributionBasis = section.take<std::string>("distribution_basis");
@@ -497,6 +507,36 @@ ParticleParams readParticles(Section& section) {
     particles.seed = static_cast<unsigned>(section.take<long long>("seed"));
     particles.neighbourSkin = section.take<double>("neighbour_skin");
     section.expectAllTaken();
+    for (auto& entry : classSections) {
+        SizeClassParams sizeClass;
+        sizeClass.diameter = entry.take<double>("diameter");
+        sizeClass.fraction = entry.take<double>("fraction");
+        entry.expectAllTaken();
+        for (const SizeClassParams& earlier : particles.sizeClasses)
+            if (earlier.diameter == sizeClass.diameter)
+                fail(entry.whereKey("diameter"), fmt::format("{}.diameter = {}: that diameter has a class already; give "
+                                                             "each class once", entry.path(), sizeClass.diameter));
+        particles.sizeClasses.push_back(sizeClass);
+    }
+    if (particles.sizeDistribution == "classes") {
+        if (particles.sizeClasses.empty())
+            fail(section.whereKey("size_distribution"),
+                 "particles.size_distribution = \"classes\" needs [[particles.size_class]] entries (diameter, fraction)");
+        double total = 0.0, third = 0.0, second = 0.0;
+        for (const SizeClassParams& sizeClass : particles.sizeClasses) {
+            total += sizeClass.fraction;
+            // Number weights n_i of the classes: f_i, or f_i / d_i^3 for volume fractions.
+            const double number = particles.distributionBasis == "volume"
+                                      ? sizeClass.fraction / std::pow(sizeClass.diameter, 3) : sizeClass.fraction;
+            third += number * std::pow(sizeClass.diameter, 3);
+            second += number * std::pow(sizeClass.diameter, 2);
+        }
+        if (std::abs(total - 1.0) > 1e-6)
+            fail(classSections.front().whereKey("fraction"),
+                 fmt::format("[[particles.size_class]]: the {} fractions of the {} classes sum to {:.9g}, expected 1",
+                             particles.distributionBasis, particles.sizeClasses.size(), total));
+        particles.diameter = third / second;   // the Sauter mean d32 of the table
+    }
     return particles;
 }
 
@@ -506,6 +546,7 @@ CoarseGrainingParams readCoarseGraining(Section& section, const std::optional<Pa
     coarse.contactScaling = section.take<std::string>("contact_scaling");
     coarse.timeStepBasis = section.take<std::string>("time_step_basis");
     coarse.parcelVoidage = section.takeOptional<double>("parcel_voidage").value_or(0.0);
+    coarse.propertyScaling = section.take<std::string>("property_scaling");
     section.expectAllTaken();
     if (section.anyGiven() && !particles)
         fail(section.where(), "[coarse_graining] needs a [particles] section to coarse-grain");
@@ -692,6 +733,11 @@ Values boundaryValues(const BoundaryParams& boundary) {
     if (boundary.velocity) values["velocity"] = *boundary.velocity;
     if (boundary.normalVelocity) values["normal_velocity"] = *boundary.normalVelocity;
     if (boundary.massFlow) values["mass_flow"] = *boundary.massFlow;
+    if (boundary.wallYoungsModulus) values["youngs_modulus"] = *boundary.wallYoungsModulus;
+    if (boundary.wallPoissonRatio) values["poisson_ratio"] = *boundary.wallPoissonRatio;
+    if (boundary.wallRestitution) values["restitution"] = *boundary.wallRestitution;
+    if (boundary.wallFriction) values["friction"] = *boundary.wallFriction;
+    if (boundary.wallRollingFriction) values["rolling_friction"] = *boundary.wallRollingFriction;
     return values;
 }
 
@@ -725,7 +771,8 @@ Values particleValues(const ParticleParams& particles) {
 
 Values coarseGrainingValues(const CoarseGrainingParams& coarse) {
     return {{"scale_factor", coarse.scaleFactor}, {"contact_scaling", coarse.contactScaling},
-            {"time_step_basis", coarse.timeStepBasis}, {"parcel_voidage", coarse.parcelVoidage}};
+            {"time_step_basis", coarse.timeStepBasis}, {"parcel_voidage", coarse.parcelVoidage},
+            {"property_scaling", coarse.propertyScaling}};
 }
 
 Values couplingValues(const CouplingParams& coupling) {
@@ -834,15 +881,20 @@ CaseParams loadConfig(const std::filesystem::path& caseOrToml, const std::vector
 
     params.mesh = readMesh(resolved.tables.at("mesh"));
     // toml++ tables iterate in key order, so boundaries come sorted by name: stable across round trips.
-    for (auto& section : resolved.boundaries) params.boundaries.push_back(readBoundary(section));
+    // Absent [gas] / [particles] were resolved from defaults only to keep one code path: nothing to read.
+    const bool hasGas = root.contains("gas"), hasParticles = root.contains("particles");
+    for (auto& section : resolved.boundaries) params.boundaries.push_back(readBoundary(section, hasParticles));
 
     Section& gasSection = resolved.tables.at("gas");
     Section& particleSection = resolved.tables.at("particles");
-    // Absent [gas] / [particles] were resolved from defaults only to keep one code path: nothing to read.
-    const bool hasGas = root.contains("gas"), hasParticles = root.contains("particles");
     if (hasGas) params.gas = readGas(gasSection);
-    if (hasParticles) params.particles = readParticles(particleSection);
+    auto sizeClasses = takeArray(resolved, "particles.size_class");
+    if (hasParticles) params.particles = readParticles(particleSection, sizeClasses);
     params.coarseGraining = readCoarseGraining(resolved.tables.at("coarse_graining"), params.particles);
+    if (params.coarseGraining.propertyScaling == "pi" && !hasGas)
+        fail(resolved.tables.at("coarse_graining").whereKey("property_scaling"),
+             "coarse_graining.property_scaling = \"pi\" scales the particle density against the gas's and the gas "
+             "viscosity; it needs a [gas] section (a pure-DEM run coarse-grains with contact_scaling)");
     auto bands = takeArray(resolved, "coupling.emms_band");
     params.coupling = readCoupling(resolved.tables.at("coupling"), bands, hasGas && hasParticles);
     params.time = readTime(resolved.tables.at("time"));
@@ -862,6 +914,9 @@ std::string resolvedToml(const CaseParams& params) {
     if (params.gas) writeTable(out, "[gas]", "gas", gasValues(*params.gas));
     if (params.particles) {
         writeTable(out, "[particles]", "particles", particleValues(*params.particles));
+        for (const SizeClassParams& sizeClass : params.particles->sizeClasses)
+            writeTable(out, "[[particles.size_class]]", "particles.size_class",
+                       {{"diameter", sizeClass.diameter}, {"fraction", sizeClass.fraction}});
         writeTable(out, "[coarse_graining]", "coarse_graining", coarseGrainingValues(params.coarseGraining));
     }
     if (params.gas && params.particles) {

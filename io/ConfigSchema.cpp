@@ -105,6 +105,8 @@ std::vector<SectionSchema> buildSchema() {
         std::nullopt});
 
     const std::vector<std::string> boundaryTypes{"velocity_inlet", "mass_flow_inlet", "pressure_outlet", "wall", "slip_wall"};
+    // Every boundary but an outlet is solid for parcels and may carry its parcel-wall material.
+    const auto solid = when("type", {"velocity_inlet", "mass_flow_inlet", "wall", "slip_wall"});
     sections.push_back({"boundary", SectionKind::NamedTables, false,
         "[boundary.<group>]: the condition on the mesh's physical surface group <group>.",
         {required(key("type", VT::String, std::nullopt, oneOf(boundaryTypes), "", "Boundary condition.")),
@@ -116,7 +118,19 @@ std::vector<SectionSchema> buildSchema() {
              when("type", {"velocity_inlet"})),
          required(key("mass_flow", VT::Float, std::nullopt, nonNegative(), "kg/s", "mass_flow_inlet: gas mass flow.",
                       when("type", {"mass_flow_inlet"}))),
-         key("pressure", VT::Float, 0.0, {}, "Pa", "pressure_outlet: gauge pressure.", when("type", {"pressure_outlet"}))},
+         key("pressure", VT::Float, 0.0, {}, "Pa", "pressure_outlet: gauge pressure.", when("type", {"pressure_outlet"})),
+         key("youngs_modulus", VT::Float, std::nullopt, positive(), "Pa",
+             "Parcel-wall contact: Young's modulus of the wall material (default: the particles'); "
+             "1/Y* = (1 - nu_p^2)/Y_p + (1 - nu_w^2)/Y_w.", solid),
+         key("poisson_ratio", VT::Float, std::nullopt, range(above(-1.0), below(0.5)), "-",
+             "Parcel-wall contact: Poisson ratio of the wall material (default: the particles').", solid),
+         key("restitution", VT::Float, std::nullopt, range(above(0.0), atMost(1.0)), "-",
+             "Parcel-wall contact: coefficient of restitution (default: the particles'; scaled like it under "
+             "the restitution contact scalings).", solid),
+         key("friction", VT::Float, std::nullopt, nonNegative(), "-",
+             "Parcel-wall contact: sliding friction coefficient (default: the particles').", solid),
+         key("rolling_friction", VT::Float, std::nullopt, nonNegative(), "-",
+             "Parcel-wall contact: rolling friction (default: the particles'; > 0 needs particles.rotation).", solid)},
         std::nullopt});
 
     sections.push_back({"gas", SectionKind::Table, false, "Gas phase; absent = no gas (pure DEM).",
@@ -163,15 +177,18 @@ std::vector<SectionSchema> buildSchema() {
     sections.push_back({"particles", SectionKind::Table, false, "Primary particles; absent = no DEM (pure CFD).",
         {key("density", VT::Float, 2500.0, positive(), "kg/m3", "Primary particle density."),
          required(key("diameter", VT::Float, std::nullopt, positive(), "m",
-                      "Primary particle diameter d0; with size_distribution = \"log_normal\" its d32 or d50 (diameter_is).")),
-         key("size_distribution", VT::String, std::string("monodisperse"), oneOf({"monodisperse", "log_normal"}), "",
-             "Primary sizes: one diameter, or a log-normal truncated at geometric_std^(+-size_cutoff) around its "
-             "median; each parcel holds l^3 primaries of one size, drawn by number (seeded)."),
+                      "Primary particle diameter d0; with size_distribution = \"log_normal\" its d32 or d50 (diameter_is).",
+                      when("size_distribution", {"monodisperse", "log_normal"}))),
+         key("size_distribution", VT::String, std::string("monodisperse"), oneOf({"monodisperse", "log_normal", "classes"}), "",
+             "Primary sizes: one diameter, a log-normal truncated at geometric_std^(+-size_cutoff) around its "
+             "median, or a table of [[particles.size_class]] (sieve fractions); each parcel holds l^3 primaries of "
+             "one size, drawn by number (seeded; size classes are allotted exactly, largest remainder)."),
          key("diameter_is", VT::String, std::string("d32"), oneOf({"d32", "d50"}), "",
              "log_normal: what diameter is: the Sauter mean d32, or the median d50 of distribution_basis.", logNormal),
          key("distribution_basis", VT::String, std::string("volume"), oneOf({"number", "volume"}), "",
-             "log_normal: whether the distribution (its median and truncation) is by number or by volume (mass, as "
-             "sieves and laser diffraction give it); sigma_g is the same for both.", logNormal),
+             "log_normal, classes: whether the distribution (its median and truncation, or the class fractions) is "
+             "by number or by volume (mass, as sieves and laser diffraction give it); sigma_g is the same for both.",
+             when("size_distribution", {"log_normal", "classes"})),
          required(key("geometric_std", VT::Float, std::nullopt, range(above(1.0)), "-",
                       "log_normal: geometric standard deviation sigma_g = exp(std of ln d).", logNormal)),
          key("size_cutoff", VT::Float, 3.0, range(above(0.0), atMost(10.0)), "-",
@@ -208,10 +225,21 @@ std::vector<SectionSchema> buildSchema() {
              "Verlet-list skin as a fraction of the parcel diameter.")},
         std::nullopt});
 
+    sections.push_back({"particles.size_class", SectionKind::TableArray, false,
+        "[[particles.size_class]]: one size class of a tabulated distribution (size_distribution = \"classes\").",
+        {required(key("diameter", VT::Float, std::nullopt, positive(), "m", "Primary diameter of the class.")),
+         required(key("fraction", VT::Float, std::nullopt, range(atLeast(0.0), atMost(1.0)), "-",
+                      "Share of the class by distribution_basis (number or volume); the fractions sum to 1."))},
+        when("size_distribution", {"classes"})});
+
     sections.push_back({"coarse_graining", SectionKind::Table, false, "Coarse graining of [particles] into parcels.",
         {key("scale_factor", VT::Float, 1.0, range(atLeast(1.0)), "-", "l = d_parcel / d0."),
          key("contact_scaling", VT::String, std::string("l3"), oneOf({"l3", "l2", "restitution", "restitution_l3"}), "",
-             "Contact force scaling (PHYSICS.md section 5)."),
+             "Contact force scaling (PHYSICS.md section 5).", when("property_scaling", {"none"})),
+         key("property_scaling", VT::String, std::string("none"), oneOf({"none", "pi"}), "",
+             "pi: Pi scaling (Link et al. 2009, Jurtz Eqs. 1-2) instead of force scaling: the parcels are particles of "
+             "diameter l d0 and density rho_g + (rho_p - rho_g)/l in a gas of viscosity l mu, colliding and dragged "
+             "as single particles of their size (Re and the drag-to-weight ratio are kept); needs [gas]."),
          key("time_step_basis", VT::String, std::string("parcel"), oneOf({"parcel", "particle"}), "",
              "Diameter used in the DEM time-step criteria: parcel (PBCG) or primary particle (CG)."),
          required(key("parcel_voidage", VT::Float, std::nullopt, range(atLeast(0.0), below(1.0)), "-",

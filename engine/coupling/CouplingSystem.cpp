@@ -43,6 +43,11 @@ CouplingSettings CouplingSettings::fromParams(const CaseParams& params) {
     if (params.gas) {
         s.gasDensity = params.gas->density;
         s.gasViscosity = params.gas->viscosity;
+        // Π scaling: μ_CG = l μ (Jurtz Eq. 1), seen by the drag as by the gas solver (GasEffects.cpp).
+        if (params.particles && params.coarseGraining.propertyScaling == "pi") {
+            s.piScaling = true;
+            s.gasViscosity *= params.coarseGraining.scaleFactor;
+        }
     }
     s.correctionSource = c;
     s.gravity = Vec3(params.gravity[0], params.gravity[1], params.gravity[2]);
@@ -152,7 +157,8 @@ void CouplingSystem::correct(const dem::ParcelArrays& parcels, const GasFields& 
         const double eps = c >= 0 ? voidage_[c] : 1.0;
         const Vec3 u = reconstructed && c >= 0 ? reconstructedGasVelocity_[i] : rowOf(gas.velocity, c);
         const double slip = (u - parcels.velocity[i]).norm();
-        correction_[i] = emms_->correction(eps, rho * parcels.primaryDiameter[i] * slip / mu);
+        const double d = settings_.piScaling ? 2.0 * parcels.radius[i] : parcels.primaryDiameter[i];
+        correction_[i] = emms_->correction(eps, rho * d * slip / mu);
     });
 }
 
@@ -187,7 +193,10 @@ void CouplingSystem::computeDrag(const dem::ParcelArrays& parcels, const std::ve
         in.velocity = parcels.velocity[i];
         in.otherForce = (i < nonFluidForce.size() ? nonFluidForce[i] : Vec3::Zero()) + pressureForce_[i];
         in.mass = parcels.mass[i];
-        const double eps = voidage_[c], d0 = parcels.primaryDiameter[i], l = parcels.scaleFactor[i];
+        // The drag of W = l³ primaries of d0, or under Π scaling of one particle of the parcel's diameter.
+        const double eps = voidage_[c];
+        const double d0 = settings_.piScaling ? 2.0 * r : parcels.primaryDiameter[i];
+        const double l = settings_.piScaling ? 1.0 : parcels.scaleFactor[i];
         const double hd = corrected ? correction_[i] : 1.0;
         const ParcelDragResult out = parcelDrag(
             in, [&](double slip) { return parcelCoefficientAt(eps, slip, d0, l, hd); }, dt, settings_.implicitDrag);

@@ -47,7 +47,9 @@ struct CouplingSettings {
     double bandwidth = 0.0;            // diffusion [m]
     double minVoidage = 0.35;
     double gasDensity = 1.184;         // [kg/m³]
-    double gasViscosity = 1.855e-5;    // [Pa s]
+    double gasViscosity = 1.855e-5;    // [Pa s] (l μ under Π scaling)
+    // Π scaling (engine/dem/CoarseGraining.hpp): the drag is that of one particle of the parcel's diameter.
+    bool piScaling = false;
     Vec3 gravity{0.0, 0.0, -9.81};
     DragScaling dragScaling = DragScaling::Cubic;
     bool implicitDrag = true;          // parcel-side implicit drag (ParcelDrag.hpp)

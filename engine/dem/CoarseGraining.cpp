@@ -32,7 +32,8 @@ double restitutionLuBenyahia(double restitution, double scaleFactor, double parc
     return std::sqrt(argument);
 }
 
-CoarseGrainingRules resolveCoarseGraining(const ParticleParams& particles, const CoarseGrainingParams& params) {
+CoarseGrainingRules resolveCoarseGraining(const ParticleParams& particles, const CoarseGrainingParams& params,
+                                          std::optional<double> gasDensity) {
     CoarseGrainingRules rules;
     if (!(params.scaleFactor >= 1.0) || !std::isfinite(params.scaleFactor))
         throw InputError(fmt::format("coarse_graining.scale_factor: expected a finite value ≥ 1, got {}",
@@ -68,6 +69,26 @@ CoarseGrainingRules resolveCoarseGraining(const ParticleParams& particles, const
     else
         throw InputError("coarse_graining.time_step_basis: unknown time-step basis '" + basis +
                          "'; valid: parcel, particle");
+
+    rules.parcelDensity = particles.density;
+    if (params.propertyScaling == "pi") {
+        if (!gasDensity)
+            throw InputError("coarse_graining.property_scaling = \"pi\" scales the particle density against the gas's "
+                             "and the gas viscosity; it needs a [gas] section (use contact_scaling for a pure-DEM run)");
+        if (!(particles.density > *gasDensity))
+            throw InputError(fmt::format("coarse_graining.property_scaling = \"pi\": the particle density {} kg/m3 "
+                                         "must exceed the gas density {} kg/m3", particles.density, *gasDensity));
+        rules.piScaling = true;
+        // Jurtz Eq. 2: ρ_p,CG = ρ_g + (ρ_p0 − ρ_g)/l; the contact is that of a particle of the parcel's size,
+        // which for Hertz is the l² scaling of the primary law.
+        rules.parcelDensity = *gasDensity + (particles.density - *gasDensity) / rules.scaleFactor;
+        rules.contactScaling = ContactScaling::L2;
+        rules.forceExponent = 2.0;
+        rules.restitution = particles.restitution;
+    } else if (params.propertyScaling != "none") {
+        throw InputError("coarse_graining.property_scaling: unknown value '" + params.propertyScaling +
+                         "'; valid: none, pi");
+    }
 
     // Combinations that make no sense.
     if (particles.rollingFriction > 0.0 && !particles.rotation)
@@ -107,7 +128,8 @@ DemTimeStep demTimeStep(const ParticleParams& particles, const CoarseGrainingRul
     // The smallest primary of a size distribution has the shortest Rayleigh time.
     const double smallest = SizeDistribution::fromParams(particles).smallest();
     result.basisDiameter = rules.timeStepBasis == TimeStepBasis::Parcel ? smallest * rules.scaleFactor : smallest;
-    result.basisRayleigh = rayleighTime(0.5 * result.basisDiameter, particles.density, particles.youngsModulus,
+    const double density = rules.parcelDensity > 0.0 ? rules.parcelDensity : particles.density;
+    result.basisRayleigh = rayleighTime(0.5 * result.basisDiameter, density, particles.youngsModulus,
                                         particles.poissonRatio);
     // The Rayleigh criterion holds for a particle of the parcel's size and material (k = 2); under L3
     // scaling the parcel contact is l times stiffer and sqrt(l) times more damped than that (PHYSICS.md
@@ -116,7 +138,7 @@ DemTimeStep demTimeStep(const ParticleParams& particles, const CoarseGrainingRul
     const double beta = std::abs(dampingBeta(rules.restitution));
     const double zeta0 = particles.contact == "linear_spring_dashpot" ? beta : std::sqrt(5.0 / 6.0) * beta;
     result.contactFactor = scaledContactTimeFactor(rules.scaleFactor, rules.forceExponent, zeta0);
-    const double parcelRayleigh = rayleighTime(0.5 * smallest * rules.scaleFactor, particles.density,
+    const double parcelRayleigh = rayleighTime(0.5 * smallest * rules.scaleFactor, density,
                                                particles.youngsModulus, particles.poissonRatio);
     result.rayleigh = std::min(result.basisRayleigh, result.contactFactor * parcelRayleigh);
     if (!time.demDt) {

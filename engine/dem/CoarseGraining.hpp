@@ -8,6 +8,7 @@
 //   restitution_l3 → k = 3 with e_CG.
 // Time-step basis: parcel (PBCG, the parcel diameter enters the Rayleigh/Hertz criteria) or particle
 // (CG, the primary diameter).
+#include <optional>
 #include <string>
 
 #include "engine/graph/CaseParams.hpp"
@@ -23,11 +24,20 @@ struct CoarseGrainingRules {
     TimeStepBasis timeStepBasis = TimeStepBasis::Parcel;
     double forceExponent = 3.0;        // k of F_parcel = l^k F_primary
     double restitution = 1.0;          // the e the contact law uses (e_CG under restitution scaling)
+    // Π scaling (Link et al. 2009; Sutkar et al. 2016; Jurtz Eqs. 1–2): the parcels are particles of their own
+    // size l d0 with density ρ_g + (ρ_p0 − ρ_g)/l in a gas of viscosity l μ, and no force is scaled: they
+    // collide with the plain contact law of their radius and mass, and their drag is that of one particle
+    // of diameter l d0 (W = 1). Both Re = ρ_g d u/μ and the ratio of drag to net weight keep their values.
+    bool piScaling = false;
+    double parcelDensity = 0.0;        // density of the parcels' material [kg/m3] (ρ_p0, or ρ_CG under Π)
+    double contactLawScale() const { return piScaling ? 1.0 : scaleFactor; }   // l of the ContactLaw
 };
 
 // Validates and resolves the [coarse_graining] section against [particles]; throws InputError starting
 // with the offending key for unknown names, out-of-range values and combinations that make no sense.
-CoarseGrainingRules resolveCoarseGraining(const ParticleParams& particles, const CoarseGrainingParams& params);
+// gasDensity: that of [gas], if any (Π scaling needs it).
+CoarseGrainingRules resolveCoarseGraining(const ParticleParams& particles, const CoarseGrainingParams& params,
+                                          std::optional<double> gasDensity = std::nullopt);
 
 // Lu & Benyahia restitution of a parcel; throws InputError when the square root's argument is ≤ 0.
 double restitutionLuBenyahia(double restitution, double scaleFactor, double parcelVoidage);

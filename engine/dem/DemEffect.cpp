@@ -2,7 +2,7 @@
 // contributes one task per phase, each declaring the fields it reads and writes (DESIGN.md "Data flow"):
 //   dem.drift (½ kick + drift) → dem.neighbours → dem.pair_contacts → [dem.walls] → [dem.rolling] →
 //   dem.gather (with the held fluid force of the previous coupling step) → dem.integrate (½ kick, NaN check).
-// dem.walls exists only when the mesh has solid patches, dem.rolling only when rolling_friction > 0.
+// dem.walls exists only when the mesh has solid patches, dem.rolling only when a rolling friction (particles or a wall) is > 0.
 #include <memory>
 
 #include "engine/dem/DemSetup.hpp"

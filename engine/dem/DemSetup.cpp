@@ -130,6 +130,8 @@ DemSystem& demSystemOf(const CaseParams& params, graph::SimulationState& state) 
         return sum;
     };
     summary["scale_factor"] = [&dem] { return dem.settings().coarseGraining.scaleFactor; };
+    // The density the parcels carry: the particles', or ρ_g + (ρ_p − ρ_g)/l under Π scaling.
+    summary["particles.parcel_density_kg_m3"] = [&dem] { return dem.settings().density; };
     // Sauter mean of the primaries the parcels hold (each parcel l³ primaries of its d0): checks a size distribution.
     summary["particles.sauter_diameter_m"] = [&dem] {
         double cubes = 0.0, squares = 0.0;

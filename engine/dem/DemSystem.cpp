@@ -41,29 +41,77 @@ DemSettings DemSettings::fromParams(const CaseParams& params) {
                  p.neighbourSkin);
     DemSettings s;
     s.gravity = Vec3(params.gravity[0], params.gravity[1], params.gravity[2]);
-    s.coarseGraining = resolveCoarseGraining(p, params.coarseGraining);
+    s.coarseGraining = resolveCoarseGraining(p, params.coarseGraining,
+                                             params.gas ? std::optional<double>(params.gas->density) : std::nullopt);
     s.dt = demTimeStep(p, s.coarseGraining, params.time).dt;
     s.skinFraction = p.neighbourSkin;
     s.contactModel = p.contact;
     s.rollingModel = p.rollingModel;
     s.rotation = p.rotation;
-    s.density = p.density;
+    s.density = s.coarseGraining.parcelDensity;   // ρ_p0, or ρ_CG under Π scaling
     s.youngsModulus = p.youngsModulus;
     s.poissonRatio = p.poissonRatio;
     s.friction = p.friction;
     s.rollingFriction = p.rollingFriction;
     s.rollingDamping = p.rollingDamping;
     s.characteristicVelocity = p.characteristicVelocity;
+    for (const BoundaryParams& b : params.boundaries) {
+        if (b.type == "pressure_outlet") continue;
+        if (!b.wallYoungsModulus && !b.wallPoissonRatio && !b.wallRestitution && !b.wallFriction && !b.wallRollingFriction)
+            continue;
+        const std::string key = "boundary." + b.name + ".";
+        WallMaterial wall;
+        wall.patch = b.name;
+        wall.youngsModulus = b.wallYoungsModulus.value_or(p.youngsModulus);
+        wall.poissonRatio = b.wallPoissonRatio.value_or(p.poissonRatio);
+        wall.friction = b.wallFriction.value_or(p.friction);
+        wall.rollingFriction = b.wallRollingFriction.value_or(p.rollingFriction);
+        requireRange(wall.youngsModulus > 0.0, key + "youngs_modulus", "Y > 0", wall.youngsModulus);
+        requireRange(wall.poissonRatio > -1.0 && wall.poissonRatio < 0.5, key + "poisson_ratio", "-1 < ν < 0.5",
+                     wall.poissonRatio);
+        requireRange(wall.friction >= 0.0, key + "friction", "μ ≥ 0", wall.friction);
+        requireRange(wall.rollingFriction >= 0.0, key + "rolling_friction", "μ_r ≥ 0", wall.rollingFriction);
+        if (wall.rollingFriction > 0.0 && !p.rotation)
+            throw InputError(fmt::format("{}rolling_friction: rolling resistance acts on the angular velocity, but "
+                                         "particles.rotation = false; enable rotation or set it to 0", key));
+        if (b.wallRestitution) {
+            const double e = *b.wallRestitution;
+            requireRange(e > 0.0 && e <= 1.0, key + "restitution", "0 < e ≤ 1", e);
+            // The restitution scalings change a wall's e as they change the pairs' (Lu & Benyahia).
+            const bool scaled = s.coarseGraining.contactScaling == ContactScaling::Restitution ||
+                                s.coarseGraining.contactScaling == ContactScaling::RestitutionL3;
+            wall.restitution = scaled ? restitutionLuBenyahia(e, s.coarseGraining.scaleFactor,
+                                                              params.coarseGraining.parcelVoidage)
+                                      : e;
+        } else {
+            wall.restitution = s.coarseGraining.restitution;
+        }
+        s.wallMaterials.push_back(wall);
+    }
+    // The step must also hold the most damped contact: a wall of lower restitution damps more than the pairs,
+    // and damping shortens the stable step (CoarseGraining.hpp, verletDampedStabilityLimit).
+    double lowestRestitution = s.coarseGraining.restitution;
+    for (const WallMaterial& wall : s.wallMaterials) lowestRestitution = std::min(lowestRestitution, wall.restitution);
+    if (lowestRestitution < s.coarseGraining.restitution) {
+        CoarseGrainingRules mostDamped = s.coarseGraining;
+        mostDamped.restitution = lowestRestitution;
+        s.dt = demTimeStep(p, mostDamped, params.time).dt;
+    }
     // Model names are checked here so that `cgdem check` reports them.
     makeContactModel(s.contactModel);
-    if (s.rollingFriction > 0.0) makeRollingModel(s.rollingModel);
+    if (s.needsRolling()) makeRollingModel(s.rollingModel);
     return s;
+}
+
+bool DemSettings::needsRolling() const {
+    return rollingFriction > 0.0 ||
+           std::any_of(wallMaterials.begin(), wallMaterials.end(), [](const WallMaterial& w) { return w.rollingFriction > 0.0; });
 }
 
 DemSystem::DemSystem(DemSettings settings)
     : parcels(settings.rotation), settings_(std::move(settings)), model_(makeContactModel(settings_.contactModel)),
-      rolling_(settings_.rollingFriction > 0.0 ? makeRollingModel(settings_.rollingModel) : nullptr),
-      law_(*model_, settings_.coarseGraining.scaleFactor, settings_.coarseGraining.forceExponent) {
+      rolling_(settings_.needsRolling() ? makeRollingModel(settings_.rollingModel) : nullptr),
+      law_(*model_, settings_.coarseGraining.contactLawScale(), settings_.coarseGraining.forceExponent) {
     if (rolling_ && !settings_.rotation)
         throw InputError("particles.rolling_friction: rolling resistance needs particles.rotation = true");
     // Identical materials (one material for parcels and walls): 1/Y* = 2 (1 − ν²)/Y,
@@ -71,9 +119,26 @@ DemSystem::DemSystem(DemSettings settings)
     const double nu = settings_.poissonRatio, youngs = settings_.youngsModulus;
     effectiveYoungs_ = youngs / (2.0 * (1.0 - nu * nu));
     effectiveShear_ = youngs / (2.0 * 2.0 * (2.0 - nu) * (1.0 + nu));
-    wallYoungs_ = effectiveYoungs_;
-    wallShear_ = effectiveShear_;
     beta_ = dampingBeta(settings_.coarseGraining.restitution);
+    wallMaterials_.push_back({effectiveYoungs_, effectiveShear_, beta_, settings_.friction, settings_.rollingFriction});
+    // Two materials (PHYSICS.md §4): 1/Y* = (1 − ν_p²)/Y_p + (1 − ν_w²)/Y_w,
+    // 1/G* = 2 (2 − ν_p)(1 + ν_p)/Y_p + 2 (2 − ν_w)(1 + ν_w)/Y_w. A wall stiffer than the parcels raises Y* by at
+    // most 2 over the pair value while R* and m* double, so its contact stays longer than 0.87 of a pair's
+    // Hertz time (t_H ∝ (m*²/(R* Y*²))^(1/5)) and the pairs' time step covers it.
+    for (const WallMaterial& wall : settings_.wallMaterials) {
+        const double nuWall = wall.poissonRatio;
+        const double inverseYoungs = (1.0 - nu * nu) / youngs + (1.0 - nuWall * nuWall) / wall.youngsModulus;
+        const double inverseShear = 2.0 * (2.0 - nu) * (1.0 + nu) / youngs +
+                                    2.0 * (2.0 - nuWall) * (1.0 + nuWall) / wall.youngsModulus;
+        wallMaterials_.push_back({1.0 / inverseYoungs, 1.0 / inverseShear, dampingBeta(wall.restitution), wall.friction,
+                                  wall.rollingFriction});
+    }
+}
+
+int DemSystem::wallMaterialIndex(const std::string& patch) const {
+    for (std::size_t k = 0; k < settings_.wallMaterials.size(); ++k)
+        if (settings_.wallMaterials[k].patch == patch) return static_cast<int>(k + 1);
+    return 0;
 }
 
 std::size_t DemSystem::insert(const Vec3& position, const Vec3& velocity, double primaryDiameter) {
@@ -145,8 +210,12 @@ PairProperties DemSystem::pairProperties(std::size_t i, std::size_t j) const {
 }
 
 // A wall is a partner of infinite radius and mass: R* = R_i, m* = m_i (PHYSICS.md §4).
-PairProperties DemSystem::wallProperties(std::size_t i) const {
-    return contactProperties(parcels.radius[i], parcels.mass[i], wallYoungs_, wallShear_);
+PairProperties DemSystem::wallProperties(std::size_t i, int material) const {
+    const WallContactMaterial& wall = wallMaterials_[material];
+    PairProperties p = contactProperties(parcels.radius[i], parcels.mass[i], wall.youngs, wall.shear);
+    p.beta = wall.beta;
+    p.friction = wall.friction;
+    return p;
 }
 
 double DemSystem::rollingInertia(std::size_t i) const {

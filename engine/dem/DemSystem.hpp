@@ -24,6 +24,17 @@
 
 namespace cgdem::dem {
 
+// Parcel–wall contact material of one boundary patch: the wall is the second body of PHYSICS.md §4's
+// effective properties. Patches without one take the particles' material.
+struct WallMaterial {
+    std::string patch;
+    double youngsModulus = 1e7;     // [Pa]
+    double poissonRatio = 0.3;
+    double restitution = 0.9;       // the e the contact law uses (scaled like the pairs' under restitution scaling)
+    double friction = 0.3;
+    double rollingFriction = 0.0;
+};
+
 struct DemSettings {
     Vec3 gravity{0.0, 0.0, -9.81};
     double dt = 0.0;                   // DEM step [s] (0 = not resolved)
@@ -36,13 +47,16 @@ struct DemSettings {
     double youngsModulus = 1e7;
     double poissonRatio = 0.3;
     double friction = 0.3;
-    double rollingFriction = 0.0;      // 0 = no rolling node
+    double rollingFriction = 0.0;      // between parcels; 0 with no wall rolling friction = no rolling node
     double rollingDamping = 0.3;
     double characteristicVelocity = 1.0;
     int sortInterval = 10;             // neighbour rebuilds between spatial sorts of the parcels (0 = never)
+    std::vector<WallMaterial> wallMaterials;   // patches with their own parcel–wall properties
 
     // Validated settings of a case (InputError naming the key on bad values).
     static DemSettings fromParams(const CaseParams& params);
+    // Rolling resistance between parcels or against any wall: the rolling pass and its columns exist.
+    bool needsRolling() const;
 };
 
 struct DemCounters {
@@ -103,7 +117,10 @@ public:
 
     // --- contact properties
     PairProperties pairProperties(std::size_t i, std::size_t j) const;
-    PairProperties wallProperties(std::size_t i) const;
+    // Against wall material `material` (wallMaterialIndex; 0 = the particles' own material).
+    PairProperties wallProperties(std::size_t i, int material = 0) const;
+    int wallMaterialIndex(const std::string& patch) const;
+    double wallRollingFriction(int material) const { return wallMaterials_[material].rollingFriction; }
     const ContactLaw& contactLaw() const { return law_; }
     const RollingModel* rollingModel() const { return rolling_.get(); }
     double rollingInertia(std::size_t i) const;   // I_i + m_i r_i² (0 without rotation)
@@ -152,7 +169,11 @@ private:
     std::unique_ptr<NormalContactModel> model_;
     std::unique_ptr<RollingModel> rolling_;
     ContactLaw law_;
-    double effectiveYoungs_ = 0.0, effectiveShear_ = 0.0, wallYoungs_ = 0.0, wallShear_ = 0.0, beta_ = 0.0;
+    double effectiveYoungs_ = 0.0, effectiveShear_ = 0.0, beta_ = 0.0;
+    struct WallContactMaterial {
+        double youngs = 0.0, shear = 0.0, beta = 0.0, friction = 0.0, rollingFriction = 0.0;   // Y*, G*, β_e, μ, μ_r
+    };
+    std::vector<WallContactMaterial> wallMaterials_;   // [0]: the particles' material, then settings_.wallMaterials
     bool forcesCurrent_ = false;
     int driftMovedFar_ = -1;   // set by drift (0/1: some parcel moved more than skin / 2), -1 = not known
     double pairOverlapRelative_ = 0.0, wallOverlapRelative_ = 0.0;

@@ -52,6 +52,7 @@ WallContacts::WallContacts(DemSystem& dem, std::shared_ptr<const mesh::WallSurfa
         edgeLookup_.emplace_back((lo << 32) | hi, static_cast<std::int32_t>(e));
     }
     std::sort(edgeLookup_.begin(), edgeLookup_.end());
+    for (const std::string& patch : s.patchNames) patchMaterial_.push_back(dem.wallMaterialIndex(patch));
     dem.wallContacts = [this](double dt) { compute(dt); };
     // Sorting or removal renumbers the parcels: the near-wall list is rebuilt (slots follow by id).
     dem.onReorder = [this](const std::vector<std::size_t>&) { candidateBuild_ = -1; };
@@ -62,6 +63,20 @@ std::int32_t WallContacts::edgeOf(mesh::Index a, mesh::Index b) const {
     const std::uint64_t key = (lo << 32) | hi;
     auto it = std::lower_bound(edgeLookup_.begin(), edgeLookup_.end(), std::make_pair(key, INT32_MIN));
     return (it != edgeLookup_.end() && it->first == key) ? it->second : -1;
+}
+
+int WallContacts::materialOf(WallFeature feature, std::int64_t index) const {
+    const auto& S = *surface_;
+    int patch = INT32_MAX;
+    if (feature == WallFeature::Face) {
+        patch = S.trianglePatch[index];
+    } else if (feature == WallFeature::Edge) {
+        for (const mesh::Index t : S.edgeTriangles[index]) if (t >= 0) patch = std::min(patch, S.trianglePatch[t]);
+    } else {
+        for (mesh::Index k = S.vertexTriangleOffsets[index]; k < S.vertexTriangleOffsets[index + 1]; ++k)
+            patch = std::min(patch, S.trianglePatch[S.vertexTriangles[k]]);
+    }
+    return patchMaterial_[patch];
 }
 
 int WallContacts::contactsOf(std::size_t parcel) const {
@@ -193,7 +208,7 @@ void WallContacts::compute(double dt) {
                     // A face contact pushes along the face normal exactly; edges and vertices along the
                     // line to the closest point.
                     const Vec3 normal = q.feature == WallFeature::Face ? Vec3(-S.triangleNormals[t]) : Vec3(toWall / dist);
-                    contacts.push_back({key, q.point, dist, normal});
+                    contacts.push_back({key, q.point, dist, normal, materialOf(featureOf(key), indexOf(key))});
                 }
                 // Nearest feature wins over adjacent ones.
                 auto touchesFace = [&](mesh::Index t) {
@@ -238,9 +253,9 @@ void WallContacts::compute(double dt) {
                     if (rollingHistory) oldRolling[s] = slotRollingSpring_[base + s];
                 }
                 Vec3 force = Vec3::Zero(), torque = Vec3::Zero();
-                const PairProperties props = dem.wallProperties(i);
                 for (std::size_t k = 0; k < kept.size(); ++k) {
                     const Candidate& c = kept[k];
+                    const PairProperties props = dem.wallProperties(i, c.material);
                     int match = -1;
                     for (int s = 0; s < oldCount && match < 0; ++s) if (!used[s] && oldKey[s] == c.key) match = s;
                     for (int s = 0; s < oldCount && match < 0; ++s)
@@ -268,7 +283,7 @@ void WallContacts::compute(double dt) {
                         in.radius = radius;
                         in.normalStiffness = out.normalStiffness;
                         in.rollingInertia = dem.rollingInertia(i);
-                        in.rollingFriction = dem.settings().rollingFriction;
+                        in.rollingFriction = dem.wallRollingFriction(c.material);
                         in.rollingDamping = dem.settings().rollingDamping;
                         in.dt = dt;
                         torque += rolling->torque(in, rollingSpring);

@@ -13,6 +13,8 @@
 // by feature key and, when a contact crosses onto a neighbouring coplanar triangle, by its normal. The
 // slots follow their parcel by id from one refresh to the next (a parcel in contact is always near).
 // Forces go into the system's sparse DemSystem::wallParcels / wallForce / wallTorque.
+// Each patch contacts with its own parcel–wall material (DemSettings::wallMaterials); an edge or vertex
+// shared by patches of different materials takes that of the first-listed patch among them.
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -53,13 +55,16 @@ private:
         Vec3 point;
         double distance;
         Vec3 normal;        // unit, parcel → wall
+        int material;       // DemSystem wall material of the feature
     };
+    int materialOf(WallFeature feature, std::int64_t index) const;
     void refreshCandidates();
     std::int32_t edgeOf(mesh::Index a, mesh::Index b) const;
 
     DemSystem* dem_;
     std::shared_ptr<const mesh::WallSurface> surface_;
     std::vector<std::pair<std::uint64_t, std::int32_t>> edgeLookup_;   // (vertex pair key, edge), sorted
+    std::vector<int> patchMaterial_;   // wall material of each surface patch
     long candidateBuild_ = -1;
     // Per near-wall parcel k (dem.wallParcels[k], increasing): its id, candidates, slots (kSlots each).
     std::vector<ParcelId> nearIds_;

@@ -48,6 +48,8 @@ struct GasRun {
 std::vector<graph::Task> makeGasTasks(const CaseParams& params, graph::SimulationState& state) {
     const std::string configName = params.configFile.filename().string();
     GasSettings settings = GasSettings::fromParams(*params.gas, params.gravity, configName, params.particles.has_value());
+    // Π scaling of the coarse graining (Jurtz Eq. 1): the parcels' gas has the viscosity l μ.
+    if (params.particles && params.coarseGraining.propertyScaling == "pi") settings.viscosity *= params.coarseGraining.scaleFactor;
     GasBoundary boundary = GasBoundary::fromParams(*state.mesh, params.boundaries, settings.density, configName);
     GasRun& run = state.emplace<GasRun>(state.mesh, settings, std::move(boundary));
     state.emplace<GasSolver*>(&run.solver);   // for the coupling effects (state.find<GasSolver*>())
@@ -69,6 +71,8 @@ std::vector<graph::Task> makeGasTasks(const CaseParams& params, graph::Simulatio
         return run.steps > 0 ? static_cast<double>(run.pressureIterations) / run.steps : 0.0;
     };
     state.summaryValues["gas.max_momentum_dominance"] = [&run] { return run.maxDominance; };
+    // The viscosity the gas ran with (l μ under Π scaling).
+    state.summaryValues["gas.viscosity_pa_s"] = [&run] { return run.solver.settings().viscosity; };
     state.instabilityCauses.push_back([&run] {
         const GasStepReport& last = run.last;
         if (!(last.momentumDominance > kHighMomentumDominance)) return std::string();

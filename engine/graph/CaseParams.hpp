@@ -30,6 +30,13 @@ struct BoundaryParams {
     std::optional<double> normalVelocity;  // velocity_inlet: superficial velocity into the domain [m/s]
     std::optional<double> massFlow;        // mass_flow_inlet [kg/s]
     double pressure = 0.0;                 // pressure_outlet: gauge pressure [Pa]
+    // Parcel–wall contact with this patch (solid for parcels: every type but pressure_outlet); an empty
+    // value takes the particle material's ([particles]).
+    std::optional<double> wallYoungsModulus;     // [Pa]
+    std::optional<double> wallPoissonRatio;
+    std::optional<double> wallRestitution;
+    std::optional<double> wallFriction;          // sliding friction parcel–wall
+    std::optional<double> wallRollingFriction;   // rolling friction parcel–wall
     int line = 0;                          // config line of the [boundary.<name>] table, for messages
 
     friend bool operator==(const BoundaryParams&, const BoundaryParams&) = default;
@@ -59,12 +66,22 @@ struct GasParams {
     friend bool operator==(const GasParams&, const GasParams&) = default;
 };
 
+// One row of a tabulated size distribution ([[particles.size_class]]).
+struct SizeClassParams {
+    double diameter = 0.0;   // primary diameter of the class [m]
+    double fraction = 0.0;   // its share by number or by volume (particles.distribution_basis)
+
+    friend bool operator==(const SizeClassParams&, const SizeClassParams&) = default;
+};
+
 struct ParticleParams {
     double density = 2500.0;        // primary particle density [kg/m3]
-    double diameter = 0.0;          // primary diameter d0 [m], or the log-normal's d32 / d50 (diameterIs)
-    std::string sizeDistribution = "monodisperse"; // or "log_normal" (engine/dem/SizeDistribution.hpp)
+    double diameter = 0.0;          // primary diameter d0 [m], the log-normal's d32 / d50 (diameterIs), or
+                                    // with size classes their Sauter mean (derived by the reader)
+    std::string sizeDistribution = "monodisperse"; // "log_normal" | "classes" (engine/dem/SizeDistribution.hpp)
     std::string diameterIs = "d32";                // log_normal: "d32" or "d50" of the basis
-    std::string distributionBasis = "volume";      // log_normal: "number" or "volume"
+    std::string distributionBasis = "volume";      // log_normal, classes: "number" or "volume"
+    std::vector<SizeClassParams> sizeClasses;      // classes: the table
     double geometricStd = 0.0;                     // log_normal: σ_g > 1
     double sizeCutoff = 3.0;                       // log_normal: truncation at σ_g^(±cutoff) around the median
     long long count = 0;            // number of primary particles represented (or parcels, see countOf)
@@ -93,6 +110,7 @@ struct CoarseGrainingParams {
     std::string contactScaling = "l3";      // l3 | l2 | restitution | restitution_l3
     std::string timeStepBasis = "parcel";   // parcel (PBCG) | particle (CG)
     double parcelVoidage = 0.0;             // restitution scalings: voidage inside a parcel eps_C (§5)
+    std::string propertyScaling = "none";   // none | pi (Π scaling of the particle density and gas viscosity, §5)
 
     friend bool operator==(const CoarseGrainingParams&, const CoarseGrainingParams&) = default;
 };

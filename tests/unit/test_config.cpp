@@ -693,3 +693,91 @@ TEST(ConfigErrors, MangledConfigsOnlyEverThrowInputError) {
     }
     EXPECT_GT(failures, static_cast<int>(variants.size()) / 2);  // most mangling must be caught
 }
+
+TEST(Config, SizeClassesReadInOrderWithTheirSauterMeanAsTheDiameter) {
+    // Three sieve fractions by mass: d32 = 1 / Σ (f_i / d_i) for volume fractions.
+    const std::string content = minimal +
+                                "[particles]\ncount = 1000\nfill = \"below 0.15\"\nsize_distribution = \"classes\"\n"
+                                "[[particles.size_class]]\ndiameter = 1.0e-3\nfraction = 0.2\n"
+                                "[[particles.size_class]]\ndiameter = 1.5e-3\nfraction = 0.5\n"
+                                "[[particles.size_class]]\ndiameter = 2.0e-3\nfraction = 0.3\n";
+    const fs::path file = writeFile(scratch(), "classes.toml", content);
+    const CaseParams params = loadConfig(file);
+    ASSERT_TRUE(params.particles);
+    ASSERT_EQ(params.particles->sizeClasses.size(), 3u);
+    EXPECT_EQ(params.particles->sizeClasses[1].diameter, 1.5e-3);
+    EXPECT_EQ(params.particles->sizeClasses[2].fraction, 0.3);
+    EXPECT_EQ(params.particles->distributionBasis, "volume");
+    EXPECT_NEAR(params.particles->diameter, 1.0 / (0.2 / 1.0e-3 + 0.5 / 1.5e-3 + 0.3 / 2.0e-3), 1e-15);
+    // The resolved config carries the table and loads to the same parameters.
+    const std::string resolved = resolvedToml(params);
+    EXPECT_NE(resolved.find("[[particles.size_class]]"), std::string::npos) << resolved;
+    const CaseParams again = loadConfig(writeFile(scratch(), "case.toml", resolved));
+    EXPECT_EQ(again.particles->sizeClasses, params.particles->sizeClasses);
+    EXPECT_EQ(again.particles->diameter, params.particles->diameter);
+}
+
+TEST(ConfigErrors, SizeClassFractionsThatDoNotSumToOne) {
+    const std::string content = minimal +
+                                "[particles]\ncount = 1000\nfill = \"below 0.15\"\nsize_distribution = \"classes\"\n"
+                                "[[particles.size_class]]\ndiameter = 1.0e-3\nfraction = 0.2\n"
+                                "[[particles.size_class]]\ndiameter = 1.5e-3\nfraction = 0.5\n";
+    expectBadLine("sum.toml", content, "fraction = 0.2", {"[[particles.size_class]]", "sum to 0.7", "expected 1"});
+}
+
+TEST(ConfigErrors, SizeClassesWithoutATableOrWithADiameterOrARepeatedClass) {
+    const std::string head = minimal + "[particles]\ncount = 1000\nfill = \"below 0.15\"\nsize_distribution = \"classes\"\n";
+    expectBadLine("empty.toml", head, "size_distribution", {"particles.size_distribution", "[[particles.size_class]]"});
+    expectBadLine("diameter.toml", head + "diameter = 1e-3\n[[particles.size_class]]\ndiameter = 1.0e-3\nfraction = 1.0\n",
+                  "diameter = 1e-3", {"particles.diameter applies only when", "classes"});
+    const std::string repeated = head + "[[particles.size_class]]\ndiameter = 1.0e-3\nfraction = 0.5\n"
+                                        "[[particles.size_class]]\ndiameter = 1.0e-3\nfraction = 0.5\n";
+    const fs::path file = writeFile(scratch(), "repeated.toml", repeated);
+    expectError(file, lineOf(repeated, "fraction = 0.5\n[[") + 2, {"particles.size_class[2].diameter", "class already"});
+    expectBadLine("without.toml", particlesBlock + minimal + "[[particles.size_class]]\ndiameter = 1.0e-3\nfraction = 1.0\n",
+                  "[[particles.size_class]]", {"particles.size_class", "applies only when", "classes"});
+}
+
+TEST(Config, WallPropertiesReadPerPatchAndRoundTrip) {
+    const std::string content = minimal + particlesBlock +
+                                "[boundary.walls]\ntype = \"wall\"\nrestitution = 0.6\nfriction = 0.2\n"
+                                "youngs_modulus = 2e11\npoisson_ratio = 0.28\nrolling_friction = 0.01\n"
+                                "[boundary.inlet]\ntype = \"velocity_inlet\"\nnormal_velocity = 1.0\nfriction = 0.4\n";
+    const CaseParams params = loadConfig(writeFile(scratch(), "walls.toml", content));
+    ASSERT_EQ(params.boundaries.size(), 2u);
+    const BoundaryParams& inlet = params.boundaries[0];
+    const BoundaryParams& walls = params.boundaries[1];
+    EXPECT_EQ(walls.name, "walls");
+    EXPECT_EQ(walls.wallRestitution, 0.6);
+    EXPECT_EQ(walls.wallYoungsModulus, 2e11);
+    EXPECT_EQ(walls.wallRollingFriction, 0.01);
+    EXPECT_EQ(inlet.wallFriction, 0.4);
+    EXPECT_FALSE(inlet.wallRestitution.has_value());
+    const CaseParams again = loadConfig(writeFile(scratch(), "case.toml", resolvedToml(params)));
+    ASSERT_EQ(again.boundaries.size(), 2u);
+    for (std::size_t k = 0; k < 2; ++k) {
+        EXPECT_EQ(again.boundaries[k].wallRestitution, params.boundaries[k].wallRestitution);
+        EXPECT_EQ(again.boundaries[k].wallFriction, params.boundaries[k].wallFriction);
+        EXPECT_EQ(again.boundaries[k].wallRollingFriction, params.boundaries[k].wallRollingFriction);
+        EXPECT_EQ(again.boundaries[k].wallYoungsModulus, params.boundaries[k].wallYoungsModulus);
+        EXPECT_EQ(again.boundaries[k].wallPoissonRatio, params.boundaries[k].wallPoissonRatio);
+    }
+}
+
+TEST(ConfigErrors, WallPropertiesOnAnOutletOrWithoutParticles) {
+    expectBadLine("outlet.toml", minimal + particlesBlock + "[boundary.top]\ntype = \"pressure_outlet\"\nrestitution = 0.5\n",
+                  "restitution", {"boundary.top.restitution applies only when"});
+    expectBadLine("no_particles.toml", minimal + "[gas]\n[boundary.walls]\ntype = \"wall\"\nfriction = 0.5\n", "friction",
+                  {"boundary.walls.friction", "no [particles] section"});
+    expectBadLine("range.toml", minimal + particlesBlock + "[boundary.walls]\ntype = \"wall\"\nrestitution = 1.5\n",
+                  "restitution", {"boundary.walls.restitution", "<= 1"});
+}
+
+TEST(ConfigErrors, PiScalingWithAContactScalingOrWithoutGas) {
+    expectBadLine("pi_contact.toml",
+                  minimal + "[gas]\n" + particlesBlock + "[coarse_graining]\nscale_factor = 3\nproperty_scaling = \"pi\"\n"
+                                                          "contact_scaling = \"l2\"\n",
+                  "contact_scaling", {"coarse_graining.contact_scaling applies only when", "pi"});
+    expectBadLine("pi_dem.toml", minimal + particlesBlock + "[coarse_graining]\nscale_factor = 3\nproperty_scaling = \"pi\"\n",
+                  "property_scaling", {"coarse_graining.property_scaling", "needs a [gas] section"});
+}

@@ -346,3 +346,20 @@ TEST(RunCase, CoupledRunWithEmmsWritesTheCorrectionTable) {
     for (const char* effect : {"coupling.emms", "coupling.drag", "coupling.voidage", "gas.piso", "dem"})
         EXPECT_NE(std::find(summary["effects"].begin(), summary["effects"].end(), effect), summary["effects"].end()) << effect;
 }
+
+TEST(RunCase, PiScalingRunsWithTheScaledGasViscosityAndParcelDensity) {
+    // Π scaling at l = 2 (Jurtz Eqs. 1–2): the gas solver and the drag see 2 μ, the parcels carry
+    // ρ_g + (ρ_p − ρ_g)/2, and each parcel still stands for 8 primaries.
+    const auto dir = writeTinyCase();
+    const auto out = dir / "pi";
+    std::string log;
+    ASSERT_EQ(run("run " + dir.string() + " --quiet --end 0.004 --set gas.dt=1e-3 --set gas.density=1.2 --set gas.viscosity=1.8e-5"
+                  " --set coarse_graining.scale_factor=2 --set coarse_graining.property_scaling=pi --out " + out.string(),
+                  &log), 0) << log;
+    nlohmann::json summary;
+    std::ifstream(out / "summary.json") >> summary;
+    EXPECT_DOUBLE_EQ(summary["gas"]["viscosity_pa_s"].get<double>(), 2 * 1.8e-5);
+    EXPECT_DOUBLE_EQ(summary["particles"]["parcel_density_kg_m3"].get<double>(), 1.2 + (2523.0 - 1.2) / 2);
+    EXPECT_DOUBLE_EQ(summary["particles_represented"].get<double>(), 200 * 8.0);
+    EXPECT_EQ(summary["conservation"]["parcels_lost"].get<long>(), 0);
+}

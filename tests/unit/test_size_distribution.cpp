@@ -112,3 +112,50 @@ TEST(SizeDistribution, RefusesAGeometricStdOfOneOrLessNamingTheKey) {
     }
     EXPECT_THROW((void)SizeDistribution::logNormal(64e-6, "d10", "volume", 1.5, 3.0), InputError);
 }
+
+TEST(SizeDistribution, SizeClassesByVolumeAreAllottedToTheirMassFractions) {
+    // Sieve fractions by mass of 1.0, 1.5 and 2.0 mm; number fractions n_i ∝ f_i / d_i³.
+    const std::vector<double> diameters{1.5e-3, 1.0e-3, 2.0e-3}, fractions{0.5, 0.2, 0.3};
+    const SizeDistribution table = SizeDistribution::classes(diameters, fractions, "volume");
+    EXPECT_FALSE(table.isMonodisperse());
+    EXPECT_EQ(table.smallest(), 1.0e-3);
+    EXPECT_EQ(table.largest(), 2.0e-3);
+    double numberTotal = 0.0;
+    for (std::size_t i = 0; i < 3; ++i) numberTotal += fractions[i] / std::pow(diameters[i], 3);
+    EXPECT_NEAR(table.moment(3) * numberTotal, 1.0, 1e-12);   // E[d³] = Σ n_i d_i³ = 1 / Σ (f_i / d_i³)
+    EXPECT_NEAR(table.sauterDiameter(), 1.0 / (0.2 / 1.0e-3 + 0.5 / 1.5e-3 + 0.3 / 2.0e-3), 1e-15);
+    EXPECT_EQ(table.medianByVolume(), 1.5e-3);   // 0.2 below it, 0.7 up to it
+    EXPECT_EQ(table.medianByNumber(), 1.0e-3);   // the small class holds 200 / 363 of the number
+    for (const std::size_t count : {1u, 7u, 1000u, 41063u}) {
+        const std::vector<double> d = table.sample(count, 3);
+        ASSERT_EQ(d.size(), count);
+        EXPECT_TRUE(std::is_sorted(d.begin(), d.end(), std::greater<>()));
+        // Every class gets its exact share N n_i to within one parcel.
+        for (std::size_t i = 0; i < 3; ++i) {
+            const double exact = count * fractions[i] / std::pow(diameters[i], 3) / numberTotal;
+            const auto got = static_cast<double>(std::count(d.begin(), d.end(), diameters[i]));
+            EXPECT_LT(std::abs(got - exact), 1.0) << count << " parcels, class " << diameters[i];
+        }
+        EXPECT_EQ(d, table.sample(count, 99)) << "an allotment, not a draw: the seed does not change it";
+    }
+    // By number the fractions are the counts themselves.
+    const SizeDistribution byNumber = SizeDistribution::classes({1e-3, 2e-3}, {0.25, 0.75}, "number");
+    const std::vector<double> d = byNumber.sample(1000, 1);
+    EXPECT_EQ(std::count(d.begin(), d.end(), 2e-3), 750);
+    EXPECT_NEAR(byNumber.moment(2), 0.25e-6 + 0.75 * 4e-6, 1e-18);
+}
+
+TEST(SizeDistribution, RefusesSizeClassesNamingTheClass) {
+    auto messageOf = [](const std::vector<double>& d, const std::vector<double>& f) {
+        try {
+            (void)SizeDistribution::classes(d, f, "volume");
+        } catch (const InputError& error) {
+            return std::string(error.what());
+        }
+        return std::string("no error");
+    };
+    EXPECT_NE(messageOf({1e-3, 2e-3}, {0.5, 0.6}).find("sum to 1.1"), std::string::npos);
+    EXPECT_NE(messageOf({1e-3, -2e-3}, {0.5, 0.5}).find("particles.size_class[2].diameter"), std::string::npos);
+    EXPECT_NE(messageOf({1e-3, 1e-3}, {0.5, 0.5}).find("also class 1"), std::string::npos);
+    EXPECT_NE(messageOf({}, {}).find("at least one class"), std::string::npos);
+}

@@ -40,6 +40,9 @@ struct Settling {
 
 // Steps the parcel through the DEM between coupling steps, one DEM sub-step per coupling step (the
 // stiffest split): drag, buoyancy and gravity as the coupling hands them to the DEM (FluidForces.hpp).
+Settling settleWith(const CouplingSettings& settings, const dem::DemSettings& demSettings, double d0, double dt,
+                    int steps);
+
 Settling settle(double d0, double l, double dt, int steps, bool implicit) {
     CouplingSettings settings;
     settings.drag = "wen_yu";
@@ -47,12 +50,39 @@ Settling settle(double d0, double l, double dt, int steps, bool implicit) {
     settings.gasDensity = rhoG;
     settings.gasViscosity = mu;
     settings.gravity = mesh::Vec3(0, 0, -g);
-    test::Rig rig(test::box(mesh::Vec3::Zero(), mesh::Vec3::Constant(0.3), {3, 3, 3}), settings);
     dem::DemSettings demSettings;
     demSettings.gravity = settings.gravity;
     demSettings.density = rhoP;
     demSettings.rotation = false;
     demSettings.coarseGraining.scaleFactor = l;
+    return settleWith(settings, demSettings, d0, dt, steps);
+}
+
+// The same parcel with the settings a case with [coarse_graining] property_scaling = "pi" resolves to.
+Settling settlePi(double d0, double l, double dt, int steps) {
+    CaseParams params;
+    params.gravity = {0.0, 0.0, -g};
+    params.gas = GasParams{};
+    params.gas->density = rhoG;
+    params.gas->viscosity = mu;
+    params.particles = ParticleParams{};
+    params.particles->density = rhoP;
+    params.particles->diameter = d0;
+    params.particles->rotation = false;
+    params.coarseGraining.scaleFactor = l;
+    params.coarseGraining.propertyScaling = "pi";
+    params.coupling.drag = "wen_yu";
+    const CouplingSettings settings = CouplingSettings::fromParams(params);
+    EXPECT_TRUE(settings.piScaling);
+    EXPECT_DOUBLE_EQ(settings.gasViscosity, l * mu);
+    dem::DemSettings demSettings = dem::DemSettings::fromParams(params);
+    EXPECT_DOUBLE_EQ(demSettings.density, rhoG + (rhoP - rhoG) / l);
+    return settleWith(settings, demSettings, d0, dt, steps);
+}
+
+Settling settleWith(const CouplingSettings& settings, const dem::DemSettings& demSettings, double d0, double dt,
+                    int steps) {
+    test::Rig rig(test::box(mesh::Vec3::Zero(), mesh::Vec3::Constant(0.3), {3, 3, 3}), settings);
     dem::DemSystem dem(demSettings);
     dem.insert(mesh::Vec3::Constant(0.15), mesh::Vec3::Zero(), d0);
     dem.computeForces();
@@ -136,5 +166,21 @@ TEST(CouplingTerminalVelocity, CoarseGrainingInvariance) {
         const Settling run = settle(d0, l, tau / 10, 300, true);
         std::printf("l = %g: v = %.6g m/s (particle %.6g)\n", l, run.speeds.back(), vt);
         EXPECT_NEAR(run.speeds.back(), vt, 0.01 * vt) << "l = " << l;
+    }
+}
+
+TEST(CouplingTerminalVelocity, PiScalingKeepsTheTerminalVelocityAtEveryReynoldsNumber) {
+    // Π scaling (Jurtz Eqs. 1–2): a particle of l d0 and density ρ_g + (ρ_p − ρ_g)/l in a gas of viscosity l μ
+    // has Re = ρ_g (l d0) v / (l μ) and drag l² F0 against a net weight l² (ρ_p − ρ_g) V0 g: it settles at the
+    // primary particle's velocity for any drag law of Re, here at Re ≈ 0.1, 10 and 500.
+    for (const double reynolds : {0.1, 10.0, 500.0}) {
+        const double d0 = diameterForReynolds(reynolds), vt = schillerNaumannTerminal(d0);
+        const double tau = stokesTime(d0) / (1 + 0.15 * std::pow(reynolds, 0.687));
+        for (const double l : {2.0, 3.0, 5.0}) {
+            const Settling run = settlePi(d0, l, tau, 300);
+            std::printf("Re %g, pi scaling l = %g: v = %.6g m/s (particle %.6g)\n", reynolds, l, run.speeds.back(), vt);
+            EXPECT_TRUE(run.finite);
+            EXPECT_NEAR(run.speeds.back(), vt, 0.01 * vt) << "Re " << reynolds << ", l = " << l;
+        }
     }
 }

@@ -5,6 +5,8 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <numbers>
 
 #include "DemTestSupport.hpp"
@@ -102,6 +104,59 @@ TEST(SettleRectBed, LogNormalBedSettlesWithItsSauterMeanAndTheStepOfItsSmallestP
     EXPECT_NEAR(sauter / 1.52e-3, 1.0, 0.03);   // 2 700 draws: the sample d32 scatters by ≈ 0.5 %
     // The run may shorten the step by a little to fit whole steps into its intervals; a step from the Sauter
     // mean would be 2.2 times longer.
+    EXPECT_LE(summary.at("time.dt_dem_s").get<double>(), expectedDt * (1.0 + 1e-12));
+    EXPECT_GT(summary.at("time.dt_dem_s").get<double>(), 0.95 * expectedDt);
+    EXPECT_GT(voidage, 0.30);
+    EXPECT_LT(voidage, 0.50);
+    EXPECT_LT(summary.at("health.max_overlap_rel").get<double>(), 0.02);
+}
+
+TEST(SettleRectBed, SizeClassBedCarriesTheTableSauterMeanAndTheStepOfItsSmallestClass) {
+    // cases/settle_rect_bed with three sieve fractions by mass (1.0, 1.52, 2.0 mm: 25, 50, 25 %) in place of
+    // the one diameter: the parcels are allotted to the classes, so the fill's d32 is the table's, and the
+    // automatic step is that of the smallest class.
+    std::ifstream in(fs::path(CGDEM_SOURCE_DIR) / "cases/settle_rect_bed/case.toml");
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    auto replace = [&text](const std::string& from, const std::string& to) {
+        const auto at = text.find(from);
+        ASSERT_NE(at, std::string::npos) << from;
+        text.replace(at, from.size(), to);
+    };
+    replace("file = \"../rect_bed/rect_bed.geo\"",
+            "file = \"" + (fs::path(CGDEM_SOURCE_DIR) / "cases/rect_bed/rect_bed.geo").string() + "\"");
+    replace("diameter = 1.52e-3\n", "size_distribution = \"classes\"\n");
+    text += "\n[[particles.size_class]]\ndiameter = 1.0e-3\nfraction = 0.25\n"
+            "[[particles.size_class]]\ndiameter = 1.52e-3\nfraction = 0.5\n"
+            "[[particles.size_class]]\ndiameter = 2.0e-3\nfraction = 0.25\n";
+    const fs::path dir = fs::path(CGDEM_TEST_TMP) / "settle_classes_case";
+    fs::create_directories(dir);
+    std::ofstream(dir / "case.toml") << text;
+    const std::vector<std::string> overrides{"particles.count=72900", "particles.fill=box [0, 0, 0] [0.15, 0.15, 0.03]",
+                                             "time.end=0.3", "output.vtk_interval=0"};
+    const CaseParams params = io::loadConfig(dir, overrides);
+    const fs::path out = fs::path(CGDEM_TEST_TMP) / "settle_classes";
+    fs::remove_all(out);
+    io::RunOptions options;
+    options.quiet = true;
+    options.threads = 2;
+    options.outDir = out;
+    io::runCase(params, options);
+    const auto summary = io::SummaryJson::read(out / "summary.json");
+    EXPECT_EQ(summary.at("parcels").get<long>(), 2700);
+    EXPECT_EQ(summary.at("conservation.parcels_lost").get<long>(), 0);
+    const double tableSauter = 1.0 / (0.25 / 1.0e-3 + 0.5 / 1.52e-3 + 0.25 / 2.0e-3);
+    // Allotted to within one parcel per class of 2 700: the d32 of the fill is the table's to 1e-3.
+    EXPECT_NEAR(summary.at("particles.sauter_diameter_m").get<double>() / tableSauter, 1.0, 1e-3);
+    ParticleParams smallestOnly = *params.particles;
+    smallestOnly.sizeDistribution = "monodisperse";
+    smallestOnly.diameter = 1.0e-3;
+    const double expectedDt =
+        dem::demTimeStep(smallestOnly, dem::resolveCoarseGraining(smallestOnly, params.coarseGraining), params.time).dt;
+    const double voidage = summary.at("bed.settled_voidage").get<double>();
+    std::printf("size classes: d32 %.4f mm (table %.4f mm), dt %.4g s (smallest class %.4g s), voidage %.4f, max overlap %.4f\n",
+                summary.at("particles.sauter_diameter_m").get<double>() * 1e3, tableSauter * 1e3,
+                summary.at("time.dt_dem_s").get<double>(), expectedDt, voidage,
+                summary.at("health.max_overlap_rel").get<double>());
     EXPECT_LE(summary.at("time.dt_dem_s").get<double>(), expectedDt * (1.0 + 1e-12));
     EXPECT_GT(summary.at("time.dt_dem_s").get<double>(), 0.95 * expectedDt);
     EXPECT_GT(voidage, 0.30);

@@ -158,3 +158,28 @@ TEST(DemTimeStep, UnknownModelNamesListTheValidOnes) {
     EXPECT_THAT([] { makeRollingModel("type_b"); },
                 ::testing::ThrowsMessage<InputError>(HasSubstr("valid: cdt, epsd")));
 }
+
+TEST(DemTimeStep, PiScalingCollidesAsParticlesOfTheParcelSizeAndScaledDensity) {
+    // Π scaling: ρ_CG = ρ_g + (ρ_p − ρ_g)/l (Jurtz Eq. 2), the plain contact law of the parcel (no force factor),
+    // and the Rayleigh time of a particle of l d0 and ρ_CG.
+    ParticleParams p;
+    p.density = 2523.0;
+    p.diameter = 1.52e-3;
+    p.restitution = 0.9;
+    CoarseGrainingParams cg;
+    cg.scaleFactor = 3.0;
+    cg.propertyScaling = "pi";
+    const CoarseGrainingRules rules = resolveCoarseGraining(p, cg, 1.2);
+    EXPECT_TRUE(rules.piScaling);
+    EXPECT_DOUBLE_EQ(rules.parcelDensity, 1.2 + (2523.0 - 1.2) / 3.0);
+    EXPECT_EQ(rules.contactLawScale(), 1.0);
+    EXPECT_EQ(rules.restitution, 0.9);
+    const TimeParams t;
+    const DemTimeStep step = demTimeStep(p, rules, t);
+    EXPECT_NEAR(step.dt, 0.2 * rayleighTime(0.5 * 3.0 * p.diameter, rules.parcelDensity, p.youngsModulus, p.poissonRatio),
+                1e-15);
+    EXPECT_THAT([&] { resolveCoarseGraining(p, cg); }, ::testing::ThrowsMessage<InputError>(::testing::HasSubstr("[gas]")));
+    cg.propertyScaling = "psi";
+    EXPECT_THAT([&] { resolveCoarseGraining(p, cg, 1.2); },
+                ::testing::ThrowsMessage<InputError>(::testing::HasSubstr("coarse_graining.property_scaling")));
+}

@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <vector>
 
 #include "DemTestSupport.hpp"
 
@@ -135,4 +137,110 @@ TEST(DemWalls, ConcaveCornerOneContactPerFaceConvexEdgeOnce) {
     EXPECT_NEAR(f.x(), f.y(), 1e-12 * f.norm());
     EXPECT_NEAR(f.x(), f.z(), 1e-12 * f.norm());
     EXPECT_GT(f.x(), 0.0);
+}
+
+TEST(DemWalls, EachPatchBouncesWithItsOwnWallMaterial) {
+    // Glass parcels (e = 0.9, Y = 1e7 Pa) against a floor of its own material (e = 0.5, Y_w = 1e7 or 1e9 Pa,
+    // ν_w = 0.25), and against the default walls: e_eff is the patch's e, and the contact lasts the Hertz time
+    // of the two-material Y*: 1/Y* = (1 − ν_p²)/Y_p + (1 − ν_w²)/Y_w, with R* = r, m* = m.
+    std::vector<double> durationRatios;
+    for (const double wallYoungs : {1e7, 1e9}) {
+        DemSettings s = demtest::baseSettings("hertz_mindlin", 0.9);
+        WallMaterial floor;
+        floor.patch = "zmin";
+        floor.youngsModulus = wallYoungs;
+        floor.poissonRatio = 0.25;
+        floor.restitution = 0.5;
+        floor.friction = 0.0;
+        s.wallMaterials.push_back(floor);
+        const double speed = 1.0, dt = 1e-8;
+        OneParcel down(s, Vec3(0.003, 0.004, r + 1e-7), Vec3(0, 0, -speed));
+        long contactSteps = 0;
+        for (int k = 0; k < 200000 && !(down.dem->parcels.position[0].z() > r * 1.01); ++k) {
+            down.dem->step(dt, k);
+            if (down.walls->contactsOf(0) > 0) ++contactSteps;
+        }
+        EXPECT_NEAR(down.dem->parcels.velocity[0].z() / speed, 0.5, 0.005 * 0.5) << "floor Y_w " << wallYoungs;
+        const double mass = s.density * 4.0 / 3.0 * M_PI * r * r * r;
+        const double effectiveYoungs = 1.0 / ((1.0 - 0.09) / s.youngsModulus + (1.0 - 0.0625) / wallYoungs);
+        // The damped contact of e = 0.5 lasts longer than the elastic Hertz time by a factor of e alone (the
+        // damping is ∝ sqrt(m* k_n), LIGGGHTS): the same factor on both floors means the duration scales as
+        // the two-material t_H ∝ Y*^(−2/5).
+        const double elastic = hertzContactTime(mass, r, effectiveYoungs, speed);
+        std::printf("floor Y_w %.0e Pa: e_eff %.4f, contact %.4g s, elastic Hertz time %.4g s (ratio %.4f)\n", wallYoungs,
+                    down.dem->parcels.velocity[0].z() / speed, contactSteps * dt, elastic, contactSteps * dt / elastic);
+        durationRatios.push_back(contactSteps * dt / elastic);
+
+        OneParcel side(s, Vec3(0.02 - r - 1e-7, 0.004, 0.1), Vec3(speed, 0, 0));
+        for (int k = 0; k < 200000 && !(side.dem->parcels.position[0].x() < 0.02 - r * 1.01); ++k) side.dem->step(dt, k);
+        EXPECT_NEAR(-side.dem->parcels.velocity[0].x() / speed, 0.9, 0.005 * 0.9) << "xmax keeps the particles' e";
+    }
+    ASSERT_EQ(durationRatios.size(), 2u);
+    EXPECT_GT(durationRatios[0], 1.0);
+    EXPECT_NEAR(durationRatios[1], durationRatios[0], 0.005 * durationRatios[0]);
+}
+
+TEST(DemWalls, SlidingToRollingWithTheWallFriction) {
+    // Particle friction 0.5, floor friction 0.15: t = 2 u0 / (7 μ_w g), then rolling at 5 u0 / 7 (a slower start
+    // than SlidingToRolling's, so that the parcel stays clear of the far wall).
+    const double muWall = 0.15, u0 = 0.2;
+    DemSettings s = demtest::baseSettings("hertz_mindlin", 0.5, 0.5);
+    s.gravity = Vec3(0, 0, -g);
+    WallMaterial floor;
+    floor.patch = "zmin";
+    floor.youngsModulus = s.youngsModulus;
+    floor.poissonRatio = s.poissonRatio;
+    floor.restitution = 0.5;
+    floor.friction = muWall;
+    s.wallMaterials.push_back(floor);
+    const double mass = s.density * 4.0 / 3.0 * M_PI * r * r * r;
+    const double ystar = s.youngsModulus / (2.0 * (1.0 - s.poissonRatio * s.poissonRatio));
+    const double overlap = std::pow(mass * g / (4.0 / 3.0 * ystar * std::sqrt(r)), 2.0 / 3.0);
+    OneParcel p(s, Vec3(-0.015, 0.001, r - overlap), Vec3(u0, 0, 0));
+    const double dt = 2e-6;
+    const double tSlip = 2.0 * u0 / (7.0 * muWall * g);
+    double slipEnd = -1.0, previousSlip = u0;
+    for (long k = 0; k * dt < 1.3 * tSlip; ++k) {
+        p.dem->step(dt, k);
+        const double slip = p.dem->parcels.velocity[0].x() - p.dem->parcels.angularVelocity[0].y() * r;
+        if (slipEnd < 0.0 && slip <= 0.0) slipEnd = (k + previousSlip / (previousSlip - slip)) * dt;
+        previousSlip = slip;
+    }
+    EXPECT_NEAR(slipEnd, tSlip, 0.005 * tSlip);
+    EXPECT_NEAR(p.dem->parcels.velocity[0].x(), 5.0 * u0 / 7.0, 0.005 * 5.0 * u0 / 7.0);
+}
+
+TEST(DemWalls, CoarseGrainedParcelRollsAtThePrimarySurfaceSpeed) {
+    // Rotation of a parcel (PHYSICS.md §5): torque from the parcel radius l R0 and the scaled tangential force,
+    // inertia 2/5 m (l R0)² ∝ l⁵. Sliding ends at the primary particle's t = 2 u0 / (7 μ g) and the parcel then
+    // rolls at ω_CG = 5 u0 / (7 l R0) = ω0 / l: the surface speed of the primaries is kept, for l³ and l² contacts.
+    const double mu = 0.3, u0 = 0.5;
+    for (const double exponent : {3.0, 2.0})
+        for (const double l : {1.0, 3.0}) {
+            DemSettings s = demtest::baseSettings("hertz_mindlin", 0.5, mu);
+            s.gravity = Vec3(0, 0, -g);
+            s.coarseGraining.scaleFactor = l;
+            s.coarseGraining.forceExponent = exponent;
+            const double radius = l * r;
+            // Static overlap of F = l^k F0(δ / l) against the parcel weight l³ m0 g.
+            const double mass0 = s.density * 4.0 / 3.0 * M_PI * r * r * r;
+            const double ystar = s.youngsModulus / (2.0 * (1.0 - s.poissonRatio * s.poissonRatio));
+            const double overlap =
+                l * std::pow(std::pow(l, 3.0 - exponent) * mass0 * g / (4.0 / 3.0 * ystar * std::sqrt(r)), 2.0 / 3.0);
+            OneParcel p(s, Vec3(-0.015, 0.001, radius - overlap), Vec3(u0, 0, 0));
+            const double dt = 2e-6;
+            const double tSlip = 2.0 * u0 / (7.0 * mu * g);
+            double slipEnd = -1.0, previousSlip = u0;
+            for (long k = 0; k * dt < 1.3 * tSlip; ++k) {
+                p.dem->step(dt, k);
+                const double slip = p.dem->parcels.velocity[0].x() - p.dem->parcels.angularVelocity[0].y() * radius;
+                if (slipEnd < 0.0 && slip <= 0.0) slipEnd = (k + previousSlip / (previousSlip - slip)) * dt;
+                previousSlip = slip;
+            }
+            const double omega0 = 5.0 * u0 / (7.0 * r);
+            std::printf("l = %g, k = %g: slip ends %.5f s (%.5f), omega %.3f rad/s = omega0 / %.4f\n", l, exponent, slipEnd,
+                        tSlip, p.dem->parcels.angularVelocity[0].y(), omega0 / p.dem->parcels.angularVelocity[0].y());
+            EXPECT_NEAR(slipEnd, tSlip, 0.005 * tSlip) << "l = " << l << ", k = " << exponent;
+            EXPECT_NEAR(p.dem->parcels.angularVelocity[0].y(), omega0 / l, 0.005 * omega0 / l) << "l = " << l;
+        }
 }
