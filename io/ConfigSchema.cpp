@@ -146,7 +146,7 @@ std::vector<SectionSchema> buildSchema() {
              "realizable_k_epsilon: turbulence length scale l at inlets, dissipation = 0.09^0.75 k^1.5 / l; about 0.07 times the inlet hydraulic diameter.",
              when("turbulence", {"realizable_k_epsilon"})),
          key("momentum_model", VT::String, std::string("A"), oneOf({"A", "B"}), "",
-             "Volume-averaged momentum form (PHYSICS.md section 1)."),
+             "Volume-averaged momentum form (A: Zhou et al. 2010, set II, -eps grad p in the gas; B: -grad p)."),
          key("voidage", VT::Float, 1.0, range(above(0.0), atMost(1.0)), "",
              "Prescribed uniform voidage of a gas-only run (porous zone, verification); with [particles] the coupling provides it."),
          key("convection", VT::String, std::string("van_leer"), oneOf({"upwind", "van_leer"}), "",
@@ -235,7 +235,8 @@ std::vector<SectionSchema> buildSchema() {
     sections.push_back({"coarse_graining", SectionKind::Table, false, "Coarse graining of [particles] into parcels.",
         {key("scale_factor", VT::Float, 1.0, range(atLeast(1.0)), "-", "l = d_parcel / d0."),
          key("contact_scaling", VT::String, std::string("l3"), oneOf({"l3", "l2", "restitution", "restitution_l3"}), "",
-             "Contact force scaling (PHYSICS.md section 5).", when("property_scaling", {"none"})),
+             "Contact force scaling (Jurtz et al. 2020, Sec. 2.1; l3 is their Eq. 3; restitution: Lu & Benyahia).",
+             when("property_scaling", {"none"})),
          key("property_scaling", VT::String, std::string("none"), oneOf({"none", "pi"}), "",
              "pi: Pi scaling (Link et al. 2009, Jurtz Eqs. 1-2) instead of force scaling: the parcels are particles of "
              "diameter l d0 and density rho_g + (rho_p - rho_g)/l in a gas of viscosity l mu, colliding and dragged "
@@ -253,7 +254,8 @@ std::vector<SectionSchema> buildSchema() {
         {key("drag", VT::String, std::string("gidaspow"),
              oneOf({"gidaspow", "gidaspow_blend", "ergun", "wen_yu", "di_felice", "beetstra"}), "", "Drag law."),
          key("drag_correction", VT::String, std::string("none"), oneOf({"none", "yang2003", "zhang2010", "table"}), "",
-             "EMMS correction H_d (EMMS.md); table = [[coupling.emms_band]] or emms_file."),
+             "EMMS correction H_d (Jurtz et al. 2020, Sec. 2.2): yang2003 of Yang et al. 2003, zhang2010 of Zhang "
+             "et al. 2010; table = [[coupling.emms_band]] or emms_file."),
          key("voidage", VT::String, std::string("centroid"), oneOf({"centroid", "divided"}), "", "Voidage model."),
          key("smoothing", VT::String, std::string("none"), oneOf({"none", "cell_clusters", "diffusion"}), "",
              "Voidage smoothing."),

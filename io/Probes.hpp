@@ -7,7 +7,7 @@
 //   bed_height_m              parcelPositions and parcel field "diameter" (parcel diameter [m]).
 //   kinetic_energy_j          parcel fields "velocity" (3 components, [m/s]) and "mass" (parcel mass [kg]);
 //                             without "mass", m = rho_p pi d^3 / 6 from "diameter" and [particles] density
-//                             (a parcel has the primary particles' density, PHYSICS.md §5).
+//                             (a parcel has the primary particles' density, Jurtz et al. 2020, Sec. 2.1).
 //                             Translational only: sum of m |v|^2 / 2 over parcels.
 //   min_voidage               cell field "voidage" (1 component): its minimum over the cells.
 // A column whose inputs are not published is not written. A probe configured in a scene that publishes no

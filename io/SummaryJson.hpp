@@ -1,5 +1,5 @@
 #pragma once
-// summary.json, the machine-readable result of a run (DESIGN.md, "Output contract"). Each part of the code
+// summary.json, the machine-readable result of a run. Each part of the code
 // fills the keys that apply to it by dotted path ("time.steps_gas", "bed.mean_height_m"); the document is
 // written atomically. Keys a scene does not produce stay absent; missingContractKeys() tells which.
 #include <filesystem>
@@ -35,7 +35,7 @@ public:
     // null (JSON has no NaN); health.nan is the flag to read.
     void write(const std::filesystem::path& path) const;
 
-    // The dotted paths DESIGN.md requires in every summary, in document order. "task_time_s" and
+    // The dotted paths required in every summary, in document order. "task_time_s" and
     // "pressure" are maps keyed by node or tap name and are required only to exist.
     static const std::vector<std::string>& contractKeys();
     // The contract keys this document lacks.

@@ -1,5 +1,5 @@
 #pragma once
-// Cell-cluster voidage smoothing (Jurtz et al. 2020, Sec. 2.3; PHYSICS.md §6): cells are aggregated into
+// Cell-cluster voidage smoothing (Jurtz et al. 2020, Sec. 2.3): cells are aggregated into
 // face-connected METIS clusters (mesh/CellClusters.hpp) of a target edge length or cell count; the
 // solids of a cluster are the sum over its cells (the parcels in it), its voidage 1 − S_c / V_c is mapped
 // back to every member cell. The drag then uses this cluster voidage with each cell's own slip velocity.

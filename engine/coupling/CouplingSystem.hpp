@@ -1,5 +1,5 @@
 #pragma once
-// The coupling subsystem of one run (DESIGN.md "Data flow", after the DEM and gas branches joined):
+// The coupling subsystem of one run (phase Couple of engine/graph/Effect.hpp, after the DEM and gas branches joined):
 //   mapVoidage (parcels → cell solids) → [smooth] → finishVoidage (ε, clamp) → [correct] (EMMS H_d per
 //   parcel) → computeDrag (K_i, drag and pressure-gradient force per parcel) → exchange (cell K_k and the
 //   explicit source for the gas, the held fluid force for the DEM).

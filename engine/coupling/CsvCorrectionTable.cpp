@@ -91,7 +91,7 @@ double CsvCorrectionTable::value(double eps, double re) const {
 }
 
 namespace {
-// drag_correction = "table": bands of form 2 from [[coupling.emms_band]], or the CSV of emms_file.
+// drag_correction = "table": power-law bands from [[coupling.emms_band]], or the CSV of emms_file.
 class TableCorrection final : public EmmsCorrection {
 public:
     std::string name() const override { return "table"; }

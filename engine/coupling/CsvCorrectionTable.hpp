@@ -1,5 +1,5 @@
 #pragma once
-// EMMS.md form 3: H_d(ε) or H_d(ε, Re_i) from a CSV file, linear (bilinear) interpolation, coordinates
+// Tabulated EMMS correction: H_d(ε) or H_d(ε, Re_i) from a CSV file, linear (bilinear) interpolation, coordinates
 // clipped to the table's range. Format: a header line, then rows "voidage,H_d" (1-D) or
 // "voidage,reynolds,H_d" on a full rectangular grid (any row order).
 #include <filesystem>

@@ -1,6 +1,6 @@
 #pragma once
 // Diffusion smoothing of the solids fraction (Sun & Xiao 2015, "Diffusion-based coarse graining in hybrid
-// continuum–discrete solvers", Int. J. Multiphase Flow 72; PHYSICS.md §6): solve ∂φ/∂τ = D ∇²φ over a
+// continuum–discrete solvers", Int. J. Multiphase Flow 72): solve ∂φ/∂τ = D ∇²φ over a
 // pseudo-time T with zero flux through every boundary face, which convolves φ with a Gaussian of
 // bandwidth b = √(4 D T). Implicit Euler in a few pseudo-steps (unconditionally stable on any mesh);
 // the FV Laplacian uses the two-point flux D |S_f| / |x_N − x_P| (non-orthogonal correction is not needed

@@ -1,5 +1,5 @@
 #pragma once
-// The drag family (drag/*, PHYSICS.md §2, Model A): a law gives the interphase momentum exchange
+// The drag family (drag/*, Model A; each law's file cites its paper): a law gives the interphase momentum exchange
 // coefficient of a homogeneous suspension, β [kg/(m³ s)], evaluated at the primary diameter d0, the
 // local voidage ε and the slip Reynolds number Re = ε ρ_g d0 |u − v| / μ. Laws return β/φ (the
 // coefficient per unit solids fraction), which stays finite for a single particle (φ → 0) and for Re → 0,

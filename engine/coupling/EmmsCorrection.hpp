@@ -1,9 +1,9 @@
 #pragma once
-// The EMMS drag-correction family (drag_correction/*, /work/shared/EMMS.md, PHYSICS.md §3): a model maps
+// The EMMS drag-correction family (drag_correction/*, Jurtz et al. 2020, Sec. 2.2): a model maps
 // the local voidage and the slip Reynolds number to the heterogeneity index H_d = β_EMMS / β, which
 // multiplies the base drag law. Re here is the interstitial slip Reynolds number Re_i = ρ_g d0 |u − v| / μ
-// (EMMS.md; the drag laws' Re carries an extra ε). Where a correlation is not defined H_d = 1. The value
-// used is always clipped to [kMinimumCorrection, 1] (EMMS.md: "clip to (0, 1]"; the floor keeps a fit
+// (the drag laws' Re carries an extra ε). Where a correlation is not defined H_d = 1. The value
+// used is always clipped to [kMinimumCorrection, 1] (H_d only lowers the drag; the floor keeps a fit
 // that crosses zero from switching the drag off).
 #include <filesystem>
 #include <memory>

@@ -1,6 +1,6 @@
 #pragma once
-// The fluid force on one parcel over a coupling step of length Δt (PHYSICS.md §1–2, Model A), as the DEM
-// holds it constant over its sub-steps:
+// The fluid force on one parcel over a coupling step of length Δt (Model A, Zhou et al. 2010; drag per
+// primary particle), as the DEM holds it constant over its sub-steps:
 //   K_i(s) = H_d W V0 β/φ (ε, Re(s)),  Re = ε ρ_g d0 s / μ,  s = |u − v|   (the exchange coefficient [kg/s])
 //   explicit:  F_drag = K_i(|u − v^n|) (u − v^n)
 //   implicit:  backward Euler of m dv/dt = F_other + K_i(|u − v|) (u − v) over the coupling step, with the

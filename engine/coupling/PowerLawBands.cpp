@@ -9,7 +9,7 @@
 namespace cgdem::coupling {
 
 namespace {
-// Horner in double precision: the last Zhang band cancels to 4-5 digits (EMMS.md).
+// Horner in double precision: the last Zhang band cancels to 4-5 digits.
 double cubic(const std::array<double, 4>& c, double x) { return ((c[3] * x + c[2]) * x + c[1]) * x + c[0]; }
 } // namespace
 

@@ -1,6 +1,6 @@
 #pragma once
-// EMMS.md form 2: H_d = A (Re_i + B)^C / s with A, B, C cubic polynomials in ε, one set per voidage band
-// (Wang & Li 2007; Lu, Wang & Li 2009; Zhang et al. 2010). Outside every band H_d = 1.
+// Piecewise power-law EMMS correction: H_d = A (Re_i + B)^C / s with A, B, C cubic polynomials in ε, one
+// set per voidage band (Wang & Li 2007; Lu, Wang & Li 2009; Zhang et al. 2010). Outside every band H_d = 1.
 #include <vector>
 
 #include "engine/coupling/EmmsCorrection.hpp"

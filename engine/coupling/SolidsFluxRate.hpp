@@ -1,5 +1,5 @@
 #pragma once
-// The voidage rate of the gas's continuity equation from the parcels' volume flux (PHYSICS.md §1–2):
+// The voidage rate of the gas's continuity equation from the parcels' volume flux:
 //   ∂ε/∂t = −∂φ_s/∂t = ∇·(φ_s v_s),   (φ_s v_s)_k = Σ_{i in k} V_i v_i / V_k,
 // with the solids flux of each cell interpolated linearly to its faces (zero on boundary faces, which
 // parcels reach only through walls and outlets) and its divergence taken per cell.

@@ -1,5 +1,5 @@
 #pragma once
-// Parcel volume to cell solids volume (PHYSICS.md §6), the first half of the voidage ε_k = 1 − S_k / V_k:
+// Parcel volume to cell solids volume, the first half of the voidage ε_k = 1 − S_k / V_k:
 //  * centroid (PCM): the whole parcel volume goes to the cell holding its centre;
 //  * divided (CFDEM dividedVoidFraction): the volume is split equally over 29 satellite points — the
 //    centre and two shells of 14 points (6 on the axes, 8 on the diagonals) at 0.6276 R and 0.9085 R, which
@@ -9,7 +9,7 @@
 // Then, for parcels much larger than cells (or dense packing on small cells), a cell whose solids exceed
 // its capacity (1 − ε_min) V_k passes the excess to its face neighbours in proportion to their free
 // capacity (or, when all are full, by volume, so it travels further out in the next pass), in a fixed cell order, pass after pass until nothing moves (at most 64 passes); this moves volume, never creates or drops it, so
-// Σ S_k = Σ V_parcel holds to rounding (the identity of VALIDATION.md §3) before any clamping.
+// Σ S_k = Σ V_parcel holds to rounding (the voidage identity the tests check) before any clamping.
 #include <array>
 #include <cstdint>
 #include <vector>

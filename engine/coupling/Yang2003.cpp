@@ -1,6 +1,6 @@
 // Voidage-only EMMS correction of Yang, Wang, Ge & Li (2003), Chem. Eng. J. 96:71, fitted for FCC
 // (d = 54 µm, ρ_p = 930 kg/m³): ω(ε) replaces ε^(−2.65) of Wen–Yu, so H_d = ω ε^2.65, for ε > 0.74
-// (Ergun below: H_d = 1). EMMS.md form 1. The published fit jumps by ≈ 40 % at ε = 0.82; kept as is.
+// (Ergun below: H_d = 1). The published fit jumps by ≈ 40 % at ε = 0.82; kept as is.
 #include <cmath>
 
 #include "engine/coupling/EmmsCorrection.hpp"

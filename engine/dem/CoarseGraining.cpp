@@ -132,8 +132,8 @@ DemTimeStep demTimeStep(const ParticleParams& particles, const CoarseGrainingRul
     result.basisRayleigh = rayleighTime(0.5 * result.basisDiameter, density, particles.youngsModulus,
                                         particles.poissonRatio);
     // The Rayleigh criterion holds for a particle of the parcel's size and material (k = 2); under L3
-    // scaling the parcel contact is l times stiffer and sqrt(l) times more damped than that (PHYSICS.md
-    // §5), so its Rayleigh-equivalent time is shorter by scaledContactTimeFactor. Damping ratio of the
+    // scaling the parcel contact is l times stiffer and sqrt(l) times more damped than that (Jurtz
+    // et al. 2020, Eq. 3), so its Rayleigh-equivalent time is shorter by scaledContactTimeFactor. Damping ratio of the
     // unscaled law: sqrt(5/6) |β_e| for Hertz–Mindlin (LIGGGHTS), |β_e| for the linear spring–dashpot.
     const double beta = std::abs(dampingBeta(rules.restitution));
     const double zeta0 = particles.contact == "linear_spring_dashpot" ? beta : std::sqrt(5.0 / 6.0) * beta;

@@ -1,5 +1,5 @@
 #pragma once
-// Coarse-graining rules (PHYSICS.md §5, Jurtz et al. Sec. 2.1) and the DEM time-step criteria (§4).
+// Coarse-graining rules (Jurtz et al. 2020, Sec. 2.1) and the DEM time-step criteria (Rayleigh, Hertz).
 //
 // Contact scaling: a parcel pair force is the contact law of two primary particles (R0 = R/l, m0 = m/l³)
 // at overlap δ/l (and tangential spring δ_t/l) with the parcels' relative velocity, multiplied by l^k:

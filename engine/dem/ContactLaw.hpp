@@ -1,6 +1,6 @@
 #pragma once
 // One contact's force from its kinematics: the normal model, the tangential history with the Coulomb
-// limit, and the coarse-graining contact scaling (PHYSICS.md §5): the law of two primary particles
+// limit, and the coarse-graining contact scaling (Jurtz et al. 2020, Sec. 2.1): the law of two primary particles
 // (R0* = R*/l, m0* = m*/l³) at overlap δ/l and spring δ_t/l with the parcels' relative velocity, times l^k.
 // In parcel terms: F_n = l^k F_n0, k_t = l^(k−1) k_t0, γ_t = l^k γ_t0, and the same Coulomb limit.
 // Used for parcel pairs and parcel–wall contacts alike (a wall has v = ω = 0, R* = R_i, m* = m_i).

@@ -2,7 +2,7 @@
 // The normal contact family (contact.normal/*): a model maps the overlap and approach speed of one
 // contact with given effective properties to the normal force and the stiffness/damping the tangential
 // history and the rolling model use. Models are pure: no state, inputs in, force out.
-// Effective properties follow PHYSICS.md §4 (LIGGGHTS conventions); walls use R* = R_i, m* = m_i.
+// Effective properties follow the LIGGGHTS conventions (DemSystem.cpp); walls use R* = R_i, m* = m_i.
 #include <cmath>
 #include <memory>
 #include <string>

@@ -1,5 +1,6 @@
 // The DEM sub-step effect: creates the DEM subsystem in the state (only when [particles] is set) and
-// contributes one task per phase, each declaring the fields it reads and writes (DESIGN.md "Data flow"):
+// contributes one task per phase, each declaring the fields it reads and writes (phase DemSubstep of
+// engine/graph/Effect.hpp):
 //   dem.drift (½ kick + drift) → dem.neighbours → dem.pair_contacts → [dem.walls] → [dem.rolling] →
 //   dem.gather (with the held fluid force of the previous coupling step) → dem.integrate (½ kick, NaN check).
 // dem.walls exists only when the mesh has solid patches, dem.rolling only when a rolling friction (particles or a wall) is > 0.

@@ -115,13 +115,13 @@ DemSystem::DemSystem(DemSettings settings)
     if (rolling_ && !settings_.rotation)
         throw InputError("particles.rolling_friction: rolling resistance needs particles.rotation = true");
     // Identical materials (one material for parcels and walls): 1/Y* = 2 (1 − ν²)/Y,
-    // 1/G* = 2 · 2 (2 − ν)(1 + ν)/Y (PHYSICS.md §4).
+    // 1/G* = 2 · 2 (2 − ν)(1 + ν)/Y (LIGGGHTS conventions).
     const double nu = settings_.poissonRatio, youngs = settings_.youngsModulus;
     effectiveYoungs_ = youngs / (2.0 * (1.0 - nu * nu));
     effectiveShear_ = youngs / (2.0 * 2.0 * (2.0 - nu) * (1.0 + nu));
     beta_ = dampingBeta(settings_.coarseGraining.restitution);
     wallMaterials_.push_back({effectiveYoungs_, effectiveShear_, beta_, settings_.friction, settings_.rollingFriction});
-    // Two materials (PHYSICS.md §4): 1/Y* = (1 − ν_p²)/Y_p + (1 − ν_w²)/Y_w,
+    // Two materials (LIGGGHTS conventions): 1/Y* = (1 − ν_p²)/Y_p + (1 − ν_w²)/Y_w,
     // 1/G* = 2 (2 − ν_p)(1 + ν_p)/Y_p + 2 (2 − ν_w)(1 + ν_w)/Y_w. A wall stiffer than the parcels raises Y* by at
     // most 2 over the pair value while R* and m* double, so its contact stays longer than 0.87 of a pair's
     // Hertz time (t_H ∝ (m*²/(R* Y*²))^(1/5)) and the pairs' time step covers it.
@@ -209,7 +209,7 @@ PairProperties DemSystem::pairProperties(std::size_t i, std::size_t j) const {
     return contactProperties(ri * rj / (ri + rj), mi * mj / (mi + mj), effectiveYoungs_, effectiveShear_);
 }
 
-// A wall is a partner of infinite radius and mass: R* = R_i, m* = m_i (PHYSICS.md §4).
+// A wall is a partner of infinite radius and mass: R* = R_i, m* = m_i (as in LIGGGHTS).
 PairProperties DemSystem::wallProperties(std::size_t i, int material) const {
     const WallContactMaterial& wall = wallMaterials_[material];
     PairProperties p = contactProperties(parcels.radius[i], parcels.mass[i], wall.youngs, wall.shear);

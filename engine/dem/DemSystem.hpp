@@ -1,6 +1,6 @@
 #pragma once
 // The DEM subsystem of one run: parcels, the Verlet list, per-pair contact arrays with their history,
-// and the phases of one sub-step in graph order (DESIGN.md "Data flow"):
+// and the phases of one sub-step in graph order (the DemSubstep phase, engine/graph/Effect.hpp):
 //   drift (v += ½Δt F/m, x += Δt v) → neighbours → pair contacts → [walls] → [rolling] → gather → finish
 //   (v += ½Δt F/m) — velocity Verlet for translation and rotation (LIGGGHTS' initial/final integrate).
 // Pair forces are written per pair and gathered per parcel in a fixed order (own pairs, then reverse
@@ -24,8 +24,8 @@
 
 namespace cgdem::dem {
 
-// Parcel–wall contact material of one boundary patch: the wall is the second body of PHYSICS.md §4's
-// effective properties. Patches without one take the particles' material.
+// Parcel–wall contact material of one boundary patch: the wall is the second body of the effective
+// properties Y*, G* (LIGGGHTS conventions). Patches without one take the particles' material.
 struct WallMaterial {
     std::string patch;
     double youngsModulus = 1e7;     // [Pa]

@@ -1,6 +1,7 @@
 #pragma once
 // The gas's forces on the parcels of a coupled run, as the DEM integrates them over the sub-steps of one
-// gas step (PHYSICS.md §1–2, Model A). The coupling sets, once per gas step and per parcel:
+// gas step (Model A of Zhou et al. 2010, drag per primary particle). The coupling sets, once per gas
+// step and per parcel:
 //   heldForce        the pressure-gradient force −V_p ∇p, constant over the sub-steps,
 //   dragCoefficient  K_i [kg/s] of the drag K_i (u − v), integrated implicitly in every sub-step, or 0
 //                    for a drag held constant (explicit coupling),

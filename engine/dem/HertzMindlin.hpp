@@ -3,7 +3,7 @@
 //   S_n = 2 Y* sqrt(R* δ),  S_t = 8 G* sqrt(R* δ)
 //   F_n = 4/3 Y* sqrt(R*) δ^(3/2) − 2 sqrt(5/6) β_e sqrt(S_n m*) v_n
 //   k_t = S_t,  γ_t = −2 sqrt(5/6) β_e sqrt(S_t m*)
-// (Tsuji et al. 1992; Di Renzo & Di Maio 2004; PHYSICS.md §4.) SI units; valid for small overlaps
+// (Tsuji et al. 1992; Di Renzo & Di Maio 2004; LIGGGHTS hertz.) SI units; valid for small overlaps
 // δ ≪ R* and elastic impacts below the yield velocity.
 #include "engine/dem/ContactModel.hpp"
 

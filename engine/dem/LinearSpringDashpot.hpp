@@ -4,7 +4,7 @@
 //   γ_n = sqrt(4 m* k_n ln²e / (ln²e + π²)) = −2 β_e sqrt(m* k_n)
 //   F_n = k_n δ + γ_n v_n;  k_t = 2/7 k_n, γ_t with the same damping ratio: −2 β_e sqrt(m* k_t)
 // so that a free collision lasts t_c = π / sqrt(k_n/m* − γ_n²/(4 m*²)) and rebounds with exactly e
-// (the force is not clipped at zero, as in LIGGGHTS' default). PHYSICS.md §4; SI units.
+// (the force is not clipped at zero, as in LIGGGHTS' default). SI units.
 #include "engine/dem/ContactModel.hpp"
 
 namespace cgdem::dem {

@@ -4,7 +4,7 @@
 // moment of inertia) exist only when rotation is on: a scene without rotation allocates none of them.
 //
 // A parcel of scale factor l stands for l^3 primary particles of diameter d0 = 2 radius / l
-// (PHYSICS.md §5); mass and inertia are the parcel's own (mass = rho pi (l d0)^3 / 6).
+// (Jurtz et al. 2020, Sec. 2.1); mass and inertia are the parcel's own (mass = rho pi (l d0)^3 / 6).
 #include <cstddef>
 #include <cstdint>
 #include <iosfwd>

@@ -1,6 +1,6 @@
 // Once per coupling step, after the DEM branch: locate every parcel in the mesh (hinted by its previous
 // cell) and take out those that left it — counted as exited when they crossed an outlet face, lost when
-// they crossed anything else. inserted − exited − lost = parcels present, always (VALIDATION.md §1).
+// they crossed anything else. inserted − exited − lost = parcels present, always.
 // The located cells ("dem.cells") are what the coupling reads next.
 #include <limits>
 

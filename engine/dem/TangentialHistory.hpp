@@ -1,9 +1,9 @@
 #pragma once
-// Tangential spring with history and the Coulomb limit (LIGGGHTS tangential_model_history, PHYSICS.md §4):
+// Tangential spring with history and the Coulomb limit (LIGGGHTS tangential_model_history):
 //   δ_t ← δ_t projected on the current tangent plane (magnitude kept), δ_t += v_t Δt;
 //   F_t = −k_t δ_t − γ_t v_t;
 //   if |F_t| > μ|F_n|: F_t ← μ|F_n| F_t/|F_t| and δ_t = −(F_t + γ_t v_t) / k_t (LAMMPS gran/*/history;
-//   PHYSICS.md bounds the elastic part only, which lets the dashpot exceed the limit, see the .cpp).
+//   LIGGGHTS bounds the elastic part only, which lets the dashpot exceed the limit, see the .cpp).
 // The spring δ_t is the per-pair history, kept across neighbour-list rebuilds by the caller.
 #include <Eigen/Core>
 #include <Eigen/Geometry>

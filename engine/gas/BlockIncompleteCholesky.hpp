@@ -4,7 +4,7 @@
 //   M = (D + L) D^-1 (D + L^T),  D_c = a_cc - sum_{j < c} a_cj^2 / D_j,
 // with L the strictly lower part of A. The factorisation is restricted to fixed blocks of consecutive
 // rows (couplings between blocks are dropped), so that the blocks are factorised and solved in parallel
-// while the result depends only on the matrix, never on the thread count (DESIGN.md "Determinism").
+// while the result depends only on the matrix, never on the thread count.
 #include <vector>
 
 #include "engine/gas/LinearSolve.hpp"

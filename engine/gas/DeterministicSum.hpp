@@ -1,7 +1,7 @@
 #pragma once
 // Parallel sums whose result does not depend on the number of threads: the range is cut into blocks of a
 // fixed size, each block is summed in index order (blocks in parallel), then the block sums are added in
-// block order (DESIGN.md "Determinism": 1 and 2 threads give bitwise identical fields).
+// block order (so 1 and 2 threads give bitwise identical fields).
 #include <algorithm>
 #include <cstdint>
 #include <vector>

@@ -1,5 +1,5 @@
 #pragma once
-// Gas boundary conditions by mesh patch, from the case's [boundary.<group>] tables (PHYSICS.md §1).
+// Gas boundary conditions by mesh patch, from the case's [boundary.<group>] tables.
 // Velocities given by the user are superficial (what a flow meter measures, U = eps u); the solver's
 // velocity is interstitial, so an inlet face carries u_b = U / eps_b.
 //   velocity_inlet   fixed u_b (vector, or normal speed into the domain); zero-gradient pressure

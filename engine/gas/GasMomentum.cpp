@@ -1,4 +1,4 @@
-// Momentum equation of the gas (Model A, PHYSICS.md §1), one matrix shared by the three components:
+// Momentum equation of the gas (Model A, Zhou et al. 2010 set II), one matrix shared by the three components:
 //   rho (c0 eps u - c1 eps^n u^n + c2 eps^{n-1} u^{n-1}) V / dt + sum_f rho F_f u_f
 //     - sum_f eps_f mu_f (grad u)_f . S_f + K V u = S V [- (1 - eps) rho g V, Model B] - pc V grad p_rgh
 // Convection is implicit upwind plus the deferred limited correction; diffusion implicit on the

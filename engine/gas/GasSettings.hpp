@@ -1,6 +1,6 @@
 #pragma once
 // Physical and numerical settings of the gas solver, filled from the case's [gas] section (or directly by
-// tests). Every choice is an enum; defaults are the PISO set-up of PHYSICS.md §1.
+// tests). Every choice is an enum; defaults are the PISO set-up (Issa 1986) of GasSolver.hpp.
 #include <string>
 
 #include "engine/gas/CellFields.hpp"
@@ -9,7 +9,7 @@
 
 namespace cgdem::gas {
 
-// Model A: -eps grad p in the gas (Zhou et al. 2010 set II); Model B: -grad p (PHYSICS.md §1).
+// Model A: -eps grad p in the gas (Zhou et al. 2010 set II); Model B: -grad p.
 enum class MomentumModel { A, B };
 // Face value of the convected velocity: first-order upwind, or the TVD van Leer limiter on the
 // unstructured NVD form of Jasak (1996), second order where the field is smooth.

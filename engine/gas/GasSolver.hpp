@@ -1,5 +1,5 @@
 #pragma once
-// One gas time step of the volume-averaged incompressible equations, Model A (PHYSICS.md §1):
+// One gas time step of the volume-averaged incompressible equations, Model A (Zhou et al. 2010, set II):
 //   V (eps^{n+1} - eps^n)/dt + sum_f F_f = 0,                 F_f = eps_f u_f . S_f
 //   rho [d(eps u)/dt + div(eps u u)] = -eps grad p + div(eps mu grad u) + eps rho g - K u + S
 // on collocated cells: implicit Euler or BDF2, upwind or van Leer convection with deferred correction,

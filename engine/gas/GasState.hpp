@@ -1,9 +1,9 @@
 #pragma once
-// Fields of the volume-averaged gas (PHYSICS.md §1) on one mesh, as structs of arrays. Velocity is
+// Fields of the volume-averaged gas (Zhou et al. 2010) on one mesh, as structs of arrays. Velocity is
 // interstitial (u; the superficial velocity is eps u); the solved pressure is p_rgh = p - rho g . x, so
 // that gravity enters through the pressure only and gas at rest stays exactly at rest on any mesh; the
 // static pressure is recovered for output. The coupling writes voidage, exchangeCoefficient and
-// exchangeSource before a gas step (lagged by one step, DESIGN.md "Data flow").
+// exchangeSource before a gas step (lagged by one step, see engine/graph/Effect.hpp).
 #include <cstddef>
 #include <vector>
 

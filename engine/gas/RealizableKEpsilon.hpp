@@ -1,6 +1,6 @@
 #pragma once
 // The realizable k–epsilon model of Shih, Liou, Shabbir, Yang & Zhu (1995, Computers & Fluids 24:227) in
-// the volume-averaged form of the gas (PHYSICS.md §1; voidage eps weighting as in the momentum equation):
+// the volume-averaged form of the gas (voidage eps weighting as in the momentum equation):
 //   d(eps rho k)/dt + div(eps rho u k) = div(eps (mu + mu_t / sigma_k) grad k) + eps (G_k - rho e)
 //   d(eps rho e)/dt + div(eps rho u e) = div(eps (mu + mu_t / sigma_e) grad e)
 //                                        + eps (rho C1 S e - rho C2 e^2 / (k + sqrt(nu e)))

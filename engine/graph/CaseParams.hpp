@@ -49,7 +49,7 @@ struct GasParams {
     std::string turbulence = "laminar";  // laminar | realizable_k_epsilon
     double turbulenceIntensity = 0.05;   // inlet u' / |u| of the k–epsilon model
     double turbulenceLengthScale = 0.01; // inlet turbulence length scale l [m]
-    std::string momentumModel = "A";  // volume-averaging form, PHYSICS.md §1 (A | B)
+    std::string momentumModel = "A";  // volume-averaging form (A | B; A: Zhou et al. 2010, set II)
     double voidage = 1.0;              // prescribed voidage of a pure-CFD run (porous zone, verification)
     std::string convection = "van_leer";  // upwind | van_leer
     std::string gradient = "auto";        // auto | linear | quadratic
@@ -98,7 +98,7 @@ struct ParticleParams {
     std::string rollingModel = "cdt";
     double rollingDamping = 0.3;    // EPSD viscous damping ratio η_r
     bool rotation = true;
-    double characteristicVelocity = 0.0; // linear_spring_dashpot: V_c for k_n (PHYSICS.md §4) [m/s]
+    double characteristicVelocity = 0.0; // linear_spring_dashpot: V_c for k_n (LIGGGHTS hooke) [m/s]
     unsigned seed = 1;
     double neighbourSkin = 0.25;    // Verlet skin as a fraction of the parcel diameter
 
@@ -109,13 +109,13 @@ struct CoarseGrainingParams {
     double scaleFactor = 1.0;               // l = d_parcel / d0
     std::string contactScaling = "l3";      // l3 | l2 | restitution | restitution_l3
     std::string timeStepBasis = "parcel";   // parcel (PBCG) | particle (CG)
-    double parcelVoidage = 0.0;             // restitution scalings: voidage inside a parcel eps_C (§5)
-    std::string propertyScaling = "none";   // none | pi (Π scaling of the particle density and gas viscosity, §5)
+    double parcelVoidage = 0.0;             // restitution scalings: voidage inside a parcel eps_C (Lu & Benyahia)
+    std::string propertyScaling = "none";   // none | pi (Π scaling of density and gas viscosity, Link et al. 2009)
 
     friend bool operator==(const CoarseGrainingParams&, const CoarseGrainingParams&) = default;
 };
 
-// One voidage band of an EMMS correlation H_d = A (Re + B)^C / s (EMMS.md form 2); A, B, C are cubic
+// One voidage band of an EMMS correlation H_d = A (Re + B)^C / s (Zhang et al. 2010); A, B, C are cubic
 // polynomials in the voidage, coefficients listed from the constant term up.
 struct EmmsBandParams {
     double voidageMin = 0.0;
@@ -138,8 +138,8 @@ struct CouplingParams {
     double minVoidage = 0.35;       // clamp floor for the voidage
     double bandwidth = 0.0;         // diffusion smoothing: Gaussian bandwidth b = sqrt(4 D T) [m]
     double emmsScale = 1.0;         // drag_correction "table": the scale s of H_d = A (Re + B)^C / s
-    std::vector<EmmsBandParams> emmsBands;  // drag_correction "table": bands of form 2 ...
-    std::filesystem::path emmsFile;         // ... or a CSV table H_d(eps[, Re]) (form 3), case-relative
+    std::vector<EmmsBandParams> emmsBands;  // drag_correction "table": power-law bands ...
+    std::filesystem::path emmsFile;         // ... or a CSV table H_d(eps[, Re]), case-relative
 
     friend bool operator==(const CouplingParams&, const CouplingParams&) = default;
 };

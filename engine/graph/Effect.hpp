@@ -14,7 +14,7 @@ namespace cgdem::graph {
 
 struct SimulationState;
 
-// Where an effect's tasks run inside one gas (coupling) step, DESIGN.md "Data flow":
+// Where an effect's tasks run inside one gas (coupling) step:
 //   DemSubstep — repeated k = dt_gas / dt_dem times in the DEM branch, concurrently with the gas branch;
 //   Advance    — once per step, concurrently with the DEM branch (the gas solver);
 //   Couple     — after both branches joined (locate, voidage, smoothing, drag, exchange fields);

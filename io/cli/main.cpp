@@ -1,4 +1,4 @@
-// The cgdem command line (DESIGN.md "Command contract"): run, check, graph, mesh, study. Exit code 0 on
+// The cgdem command line: run, check, graph, mesh, study. Exit code 0 on
 // success, 1 on bad input (one line naming file:line / key / entity first), 2 on a run that became
 // unstable, 128 + the signal (130 SIGINT, 143 SIGTERM) for a run stopped cleanly by a signal after writing
 // its checkpoint; every exception ends here as one of these, never as a crash.

@@ -1,6 +1,6 @@
 #pragma once
 // Runs the real `cgdem` binary on a bad input the way a user would, under limits that turn the failures
-// VALIDATION.md section 6 forbids into test failures: a hang (coreutils `timeout`, exit 124), a huge
+// forbidden on bad input into test failures: a hang (coreutils `timeout`, exit 124), a huge
 // allocation (`ulimit -v`, so a bad_alloc or an abort instead of swapping), a crash (a signal: the exit
 // code is then 128 + signal, never 1). stdout and stderr are kept apart, because the error line must be
 // on stderr.

@@ -1,4 +1,4 @@
-// Bad checkpoints through the real `cgdem run --restart` (VALIDATION.md section 6, "Checkpoint"): a
+// Bad checkpoints through the real `cgdem run --restart`: a
 // checkpoint of another format version, mesh, config or scene, a truncated or corrupted one, and one whose
 // checksums are right but whose contents lie (an absurd array length), each exit 1 with one stderr line
 // naming the checkpoint file and what differs; none crashes, hangs or allocates for a length it was told.

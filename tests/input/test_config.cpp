@@ -1,4 +1,4 @@
-// Bad case configs through the real `cgdem check` (VALIDATION.md section 6, "Config"): each one exits 1
+// Bad case configs through the real `cgdem check` : each one exits 1
 // with one stderr line "error: case.toml:<line>: ..." that names the key or section and what was
 // expected, within a memory and time limit. The good config they are all made from passes, so every
 // refusal below is caused by the one thing changed.
@@ -86,7 +86,7 @@ std::vector<BadConfig> badConfigs() {
          {"particles.restitution", "got a table"}},
         {"short_vector", b + "[case]\ngravity = [0, -9.81]\n", "gravity", {"case.gravity", "array of 3 numbers"}},
         {"nan_value", replaced(b, "viscosity = 1.8e-5", "viscosity = nan"), "viscosity", {"gas.viscosity", "finite"}},
-        // Out of range: each limit of VALIDATION.md section 6.
+        // Out of range: e > 1, ν ≥ 0.5, ρ ≤ 0, l < 1, d ≤ 0, a negative count.
         {"restitution_above_one", replaced(b, "restitution = 0.9", "restitution = 1.2"), "restitution",
          {"particles.restitution", "0 < restitution <= 1", "1.2"}},
         {"poisson_ratio_half", replaced(b, "poisson_ratio = 0.3", "poisson_ratio = 0.5"), "poisson_ratio",

@@ -1,4 +1,4 @@
-// Bad gmsh meshes through the real `cgdem check` (VALIDATION.md section 6, "Mesh"): each one exits 1 with
+// Bad gmsh meshes through the real `cgdem check`: each one exits 1 with
 // one stderr line "error: <file>.msh: ..." naming the section, element or node and what was expected,
 // under a 4 GiB address-space limit (an absurd count must be refused, not allocated) and a time limit.
 // The one-tetrahedron mesh they are made from passes `cgdem check`.

@@ -1,4 +1,4 @@
-// Output that cannot be written (VALIDATION.md section 6, "Output"): an output folder that cannot be
+// Output that cannot be written: an output folder that cannot be
 // created, a file in it that cannot be replaced, and a write that runs out of room each stop the command
 // with exit 1 and one stderr line naming the path and the operating system's reason; the checkpoints of
 // an earlier run in the same folder survive and still restart. Tests run as root, which permission bits

@@ -1,5 +1,5 @@
 #pragma once
-// Runs a hard case (VALIDATION.md section 5) in process, the way `cgdem run` does, and watches it after
+// Runs a hard case (a run that must stay stable) in process, the way `cgdem run` does, and watches it after
 // every coupling step: every published cell and parcel value finite, the voidage the gas sees inside
 // [min_voidage, 1], the largest parcel speed and kinetic energy, and at the end the parcel balance and the
 // worst per-step gas continuity error. The test then states what its case must satisfy.
@@ -163,7 +163,7 @@ inline Watch run(const fs::path& dir, const std::vector<std::string>& overrides 
     return runCase(dir / "case.toml", dir.filename().string(), overrides, observe);
 }
 
-// The common assertions of section 5. Kinetic energy can only come from gravity (a drop of at most the
+// The common assertions of the hard cases. Kinetic energy can only come from gravity (a drop of at most the
 // column height) and from the gas (drag cannot push a parcel past the interstitial gas speed), so every
 // parcel speed stays below `speedBound` and the kinetic energy below 1/2 M speedBound^2.
 inline void expectStable(const Watch& w, double minVoidage, double speedBound, double gasImbalanceBound = 1e-8) {

@@ -1,4 +1,4 @@
-// Sliver tetrahedra and stretched prisms (VALIDATION.md section 5): coupled runs (gas + a few hundred parcels,
+// Sliver tetrahedra and stretched prisms: coupled runs (gas + a few hundred parcels,
 // as test_coupled_hard_cases.cpp) on meshes with very bad cells must run stably or be refused with a clear
 // message naming the mesh entity. The mesh checks (mesh/MeshBuilder.cpp) refuse inverted and zero-volume
 // cells only; any cell of positive volume is accepted, however flat, so such a mesh must run, or be refused
@@ -285,7 +285,7 @@ std::vector<std::int64_t> elementsNamed(const std::string& message) {
     return tags;
 }
 
-// A refusal as VALIDATION.md section 6 asks for a bad mesh: the message names the mesh file and the offending
+// A refusal as a bad mesh must get one: the message names the mesh file and the offending
 // element by its number in that file (one of the slivers).
 void expectRefusalNamingASliver(const stability::Watch& w, const std::vector<std::int64_t>& sliverElements) {
     ASSERT_NE(w.refusal, "");

@@ -1,7 +1,7 @@
-// The coupled hard cases of VALIDATION.md section 5 as short real runs: each must run to its end with every
+// The coupled hard cases as short real runs: each must run to its end with every
 // field finite, the voidage inside [min_voidage, 1], no parcel lost (inserted − exited = present), the
 // kinetic energy bounded by what gravity and the gas can supply, and the gas continuity per step within
-// 1e-8 (VALIDATION.md section 2) — or be refused with a clear message.
+// 1e-8 — or be refused with a clear message.
 #include <cmath>
 #include <string>
 

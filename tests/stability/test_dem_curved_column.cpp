@@ -8,7 +8,7 @@
 //  - the fill accepted a sphere when its centre and 14 points of its surface were in the mesh, so on the
 //    flat facets of the curved wall parcels started with wall overlaps of up to 8 % of their diameter;
 //  - the automatic step was 0.2 Δt_R of the parcel, but an L3 contact is l times stiffer and sqrt(l)
-//    times more damped than a parcel-sized particle's (PHYSICS.md §5): 1.8e-4 s where velocity Verlet
+//    times more damped than a parcel-sized particle's (Jurtz et al. 2020, Eq. 3): 1.8e-4 s where velocity Verlet
 //    is unstable above ~1.5e-5 s.
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// The pure-DEM hard cases of VALIDATION.md section 5 as short real runs: every parcel value finite, no
+// The pure-DEM hard cases as short real runs: every parcel value finite, no
 // parcel lost (inserted − exited = present), the kinetic energy bounded by the free fall over the column.
 #include <cmath>
 #include <string>

@@ -1,4 +1,4 @@
-// k and its dissipation rate stay positive and bounded on a bad mesh (VALIDATION.md section 5): a duct of
+// k and its dissipation rate stay positive and bounded on a bad mesh: a duct of
 // jittered Kuhn tetrahedra from boxes of aspect ratio 16 (0.02 x 0.00125 x 0.01 m), air at 5 m/s from a
 // uniform inlet into gas at rest (an impulsive start, and a wall-shear layer from the inlet corner), walls
 // all round, a time step of Courant number 0.8 on the thin cell direction, 150 steps (3/4 of a

@@ -1,4 +1,4 @@
-// VALIDATION.md section 5, "packed bed (ε ≈ 0.36) with a central jet": a short in-process run of a spouted
+// Hard case "packed bed (ε ≈ 0.36) with a central jet": a short in-process run of a spouted
 // bed. Air enters only through a small square in the middle of the floor (the rest of the floor is a
 // wall, as under a spouted bed, Mathur & Epstein 1974, "Spouted Beds", Academic Press), at 20 m/s into a
 // packed bed of the paper's glass (1.52 mm, 2523 kg/m³; Jurtz et al. 2020). The jet empties a channel
@@ -7,7 +7,7 @@
 // at ε → 1 with tens of m/s: a drag coefficient that jumps by orders of magnitude from cell to cell.
 // It must run with every field finite, the voidage inside [min_voidage, 1], no parcel lost, the parcel
 // balance exact, the kinetic energy bounded by what the jet supplies, the gas continuity per step within
-// 1e-8 (VALIDATION.md section 2), and the case must be the one it claims: a packed bed at the start and
+// 1e-8, and the case must be the one it claims: a packed bed at the start and
 // a spout at the end.
 #include <algorithm>
 #include <cmath>
@@ -31,7 +31,7 @@ constexpr double kMinVoidage = 0.35;       // [coupling] min_voidage default
 // Column: 48 x 48 mm, 150 mm tall, 6 mm hexahedra (8 x 8 x 25); the jet is the central 12 x 12 mm square
 // (2 x 2 cells), a sixteenth of the floor.
 constexpr double kWidth = 0.048, kJet = 0.012, kHeight = 0.15, kCell = 0.006;
-// The paper's glass and air (PHYSICS.md section 8), at l = 2: parcels of 3.04 mm, half a cell.
+// The paper's glass and air (Jurtz et al. 2020, Fig. 2), at l = 2: parcels of 3.04 mm, half a cell.
 constexpr double kD0 = 1.52e-3, kRhoP = 2523.0, kRhoG = 1.184, kMu = 1.855e-5, kScale = 2.0;
 constexpr double kJetVelocity = 20.0;     // [m/s] through the jet square
 // 3000 parcels at the lattice fraction 0.66 fill the column to about 31 mm, 2.6 jet widths: deep enough

@@ -1,4 +1,4 @@
-// Random insertion with 10–20 % overlap (VALIDATION.md section 5): a dense random cluster of 300 glass-like
+// Random insertion with 10–20 % overlap: a dense random cluster of 300 glass-like
 // parcels (d = 2 mm, Y = 10 MPa, ν = 0.3) in which every parcel overlaps at least one neighbour by 0.1–0.2 d
 // and none overlaps any by more than 0.2 d, released under gravity in the middle of a closed 30 mm box, with
 // Hertz–Mindlin and with the linear spring–dashpot. The stored elastic energy drives the cluster apart at
@@ -66,7 +66,7 @@ struct Overlaps {
 };
 
 // Overlaps of the current positions (all pairs; walls are the six planes of the box) and their elastic energy
-// from the contact law as the solver evaluates it (its effective properties, PHYSICS.md §4).
+// from the contact law as the solver evaluates it (its effective properties, LIGGGHTS conventions).
 Overlaps measureOverlaps(const DemSystem& dem, const std::string& model) {
     const auto& P = dem.parcels;
     Overlaps o;
@@ -113,14 +113,14 @@ struct Cluster {
     Cluster(const std::string& model, double restitution, double friction) {
         settings = demtest::baseSettings(model, restitution, friction);
         settings.gravity = Vec3(0, 0, -kG);
-        settings.characteristicVelocity = 1.0;   // linear_spring_dashpot: k_n of a 1 m/s impact (PHYSICS.md §4)
+        settings.characteristicVelocity = 1.0;   // linear_spring_dashpot: k_n of a 1 m/s impact (LIGGGHTS hooke)
         dem = std::make_unique<DemSystem>(settings);
         walls = std::make_unique<WallContacts>(*dem, box.surface);
         for (const Vec3& x : overlappingCluster(5)) dem->insert(x, Vec3::Zero(), kD);
         initial = measureOverlaps(*dem, model);
         pe0 = potentialEnergy(*dem);
         e0 = initial.elasticEnergy + pe0;
-        // The step a case gets by default (time.dem_dt = "auto": 0.2 of the Rayleigh time, PHYSICS.md §4).
+        // The step a case gets by default (time.dem_dt = "auto": 0.2 of the Rayleigh time, CoarseGraining.hpp).
         dt = 0.2 * rayleighTime(0.5 * kD, settings.density, settings.youngsModulus, settings.poissonRatio);
     }
     double mechanicalEnergy(const std::string& model) const {
@@ -171,7 +171,7 @@ void relaxCluster(const std::string& model) {
     // The case is the one it claims: every parcel overlaps a neighbour by 0.1–0.2 d, none by more than 0.2 d.
     EXPECT_LE(c.initial.maxRelative, 0.2 + 1e-12);
     EXPECT_GE(c.initial.minLargestRelative, 0.1 - 1e-12);
-    // The solver's Y* is the one of PHYSICS.md §4 for two parcels of one material: Y / (2 (1 − ν²)).
+    // The solver's Y* (LIGGGHTS conventions) for two parcels of one material: Y / (2 (1 − ν²)).
     const DemSettings& s = c.settings;
     EXPECT_NEAR(dem.pairProperties(0, 1).youngs, s.youngsModulus / (2.0 * (1.0 - s.poissonRatio * s.poissonRatio)),
                 1e-6 * s.youngsModulus);
@@ -224,7 +224,7 @@ void relaxCluster(const std::string& model) {
     EXPECT_LE(worstExcess, 0.005);
     // Relaxed: settled on the floor under gravity. A bed of one or two layers of 2 mm parcels carries a few
     // parcel weights per contact, an overlap of order 1e-3 d at Y = 10 MPa; 1 % of d is the packed-bed
-    // criterion of VALIDATION.md §1.
+    // criterion of the settled-bed test (test_dem_bed.cpp).
     EXPECT_LT(last.maxRelative, 0.01);
     EXPECT_LT(dem.maxOverlapRelative(), 0.01);
     // Decaying: the kinetic energy at the end is orders of magnitude below its peak and still falling.

@@ -1,10 +1,10 @@
-// A parcel exactly on a mesh vertex, edge and face (VALIDATION.md section 5). Point location is half-open on
+// A parcel exactly on a mesh vertex, edge and face. Point location is half-open on
 // internal faces and decides points on shared faces, edges and vertices by simulation of simplicity
 // (Edelsbrunner & Mücke 1990, mesh/PointLocator.hpp), so such a parcel must belong to exactly one cell:
 // neither lost (no cell) nor counted twice (two cells). Checked for the centroid and divided voidage maps with
 // smoothing none, on hexahedra, Kuhn tetrahedra and prisms (and jittered hexahedra and tetrahedra for vertices):
 //   * the centre lies in exactly one cell, whatever the walk starts from;
-//   * Σ V_k (1 − ε_k) = V_parcel to 1e-10 relative (the voidage identity, VALIDATION.md section 3), every ε
+//   * Σ V_k (1 − ε_k) = V_parcel to 1e-10 relative (the voidage identity), every ε
 //     finite and in [ε_min, 1], nothing clamped;
 //   * a short coupled run with the parcels held on those points (no gravity, gas at rest) keeps them there,
 //     bit for bit, and the identity every step; with gravity and an upward gas flow they fall from there,

@@ -1,14 +1,14 @@
-// VALIDATION.md section 5, "l³ = 300 000 FCC bed on an 11 mm mesh": the real cases/psri_semicircular/case.toml
+// Hard case "l³ = 300 000 FCC bed on an 11 mm mesh": the real cases/psri_semicircular/case.toml
 // (Jurtz et al. 2020, Sec. 3.2: FCC of 64 µm, 1200 kg/m³, PBCG at l = 300 000^(1/3) = 66.943, so parcels of
 // 4.28 mm, air at 0.107 m/s, Gidaspow drag without smoothing) on its own 11 mm mesh (95 004 hexahedra + 546
 // prisms, 3.0 m column), run in process for the first gas steps from the paper's dense start (a
 // face-centred cubic fill at 49 % solids, cases/psri_semicircular/README.md). At 0.107 m/s, about 50 U_mf of
-// this powder (PHYSICS.md section 7), the drag on the packed bed is ten times its weight: the bed must lift
-// off the distributor, the inlet pressure swings by kPa between gas steps, and the exchange is the stiff one
-// of a fine powder (primary relaxation time ≈ 2 ms) in cells that each hold a dozen parcels, where one parcel
-// crossing a face moves 4 % of a cell's voidage. It must run with every field finite, the voidage inside
-// [min_voidage, 1], no parcel lost, the kinetic energy bounded and never more energy in the parcels than
-// the gas brought in, and the gas continuity per step within 1e-8 (VALIDATION.md section 2).
+// this powder (U_mf ≈ 2 mm/s from Ergun's balance), the drag on the packed bed is ten times its weight: the bed
+// must lift off the distributor, the inlet pressure swings by kPa between gas steps, and the exchange is the
+// stiff one of a fine powder (primary relaxation time ≈ 2 ms) in cells that each hold a dozen parcels, where
+// one parcel crossing a face moves 4 % of a cell's voidage. It must run with every field finite, the voidage
+// inside [min_voidage, 1], no parcel lost, the kinetic energy bounded and never more energy in the parcels than
+// the gas brought in, and the gas continuity per step within 1e-8.
 //
 // Kept cheap as the quick scene of tests/verification/test_paper_scenes_quick.cpp is, but with the case's
 // mesh and scale factor: 30 000 parcels (a 7 cm bed instead of 1.66 m), L2 contact scaling and E = 1e6 Pa
@@ -199,7 +199,7 @@ TEST(PsriFineMesh, FccBedAtL3Of300000On11mmCellsStaysBounded) {
     EXPECT_NEAR(j.meanCellSize, 0.011, 0.1 * 0.011);
     // PBCG at l³ = 300 000: every parcel l d0 = 4.284 mm; its diameter is 0.42 of a cell's size and its
     // volume 3.8 % of a cell's, so each cell of the dense bed holds about 13 parcels and the voidage the
-    // gas sees moves in steps of 0.04 (a parcel larger than a cell is VALIDATION.md's other case,
+    // gas sees moves in steps of 0.04 (a parcel larger than a cell is another hard case,
     // tests/stability/test_coupled_hard_cases.cpp).
     EXPECT_NEAR(l * l * l, 300000.0, 1e-3 * 300000.0);
     EXPECT_NEAR(j.minParcelDiameter, parcelDiameter, 1e-12);

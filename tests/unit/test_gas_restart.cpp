@@ -1,4 +1,4 @@
-// Gas checkpoint/restart through the command line (DESIGN.md "Output contract": --restart continues
+// Gas checkpoint/restart through the command line (--restart continues
 // bitwise identically): the pure-CFD duct case run for 2N steps, and for N steps then restarted from the
 // end-of-run checkpoint for N more, must write byte-identical gas snapshots and the same summary figures.
 #include <gtest/gtest.h>

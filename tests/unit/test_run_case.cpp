@@ -1,4 +1,4 @@
-// `cgdem run` end to end on a tiny pure-DEM scene: the output folder holds what DESIGN.md promises, the
+// `cgdem run` end to end on a tiny pure-DEM scene: the output folder holds what the README promises, the
 // VTK files read back with the counts summary.json reports, the resolved config reloads to the same
 // parameters, and the real scene holds only the effects it calls for.
 #include <gmock/gmock.h>

@@ -10,7 +10,7 @@
 
 namespace cgdem::dem::demtest {
 
-// Glass-like material with no gravity, all of PHYSICS.md §4 given explicitly.
+// Glass-like material with no gravity, every contact property given explicitly.
 inline DemSettings baseSettings(const std::string& model, double restitution, double friction = 0.0) {
     DemSettings s;
     s.gravity = Vec3::Zero();

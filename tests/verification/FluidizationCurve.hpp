@@ -1,5 +1,5 @@
 #pragma once
-// A fluidization curve in a small column (VALIDATION.md §3, Jurtz et al. 2020 Fig. 2 particles): a square
+// A fluidization curve in a small column (Jurtz et al. 2020 Fig. 2 particles): a square
 // box column of hexahedra (in memory; default 50 × 50 × 200 mm at 10 mm) with a velocity inlet at the
 // bottom (a distributor: solid for parcels), a pressure outlet at the top and walls, filled with coarse-grained parcels of the
 // paper's glass; the superficial velocity is stepped through a list of levels (each held for a settling

@@ -1,4 +1,4 @@
-// Gas continuity in coupled runs (VALIDATION.md §2 "continuity per step ≤ 1e-8 relative", with the
+// Gas continuity in coupled runs (continuity per step ≤ 1e-8 relative, with the
 // voidage the coupling delivers): parcels falling in a box closed at the bottom (no net boundary flux:
 // the gas only fills the volume the parcels leave, through the outlet) and parcels in an inflow, with
 // either voidage rate. The worst step's |Σ cell imbalance| relative to the volume flow the step moves

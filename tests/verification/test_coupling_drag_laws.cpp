@@ -1,5 +1,6 @@
-// Drag laws (PHYSICS.md §2) against their closed forms written out here from the equations, their limits
-// (finite as Re → 0 and φ → 0; single particle = Schiller–Naumann), and the registry.
+// Drag laws (Ergun, Wen & Yu, Gidaspow, Di Felice, Beetstra et al.) against their closed forms written out
+// here from the equations, their limits (finite as Re → 0 and φ → 0; single particle = Schiller–Naumann),
+// and the registry.
 #include <gtest/gtest.h>
 
 #include <cmath>

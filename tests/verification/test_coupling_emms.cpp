@@ -1,5 +1,6 @@
-// EMMS corrections (EMMS.md): spot values of the published fits to 1e-3 relative, clipping to (0, 1],
-// user tables of form 2 from the config, CSV tables of form 3, and the written H_d table.
+// EMMS corrections (Yang et al. 2003; Zhang et al. 2010): spot values of the published fits to 1e-3
+// relative, clipping to (0, 1], user power-law band tables from the config, CSV tables, and the written
+// H_d table.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -16,7 +17,7 @@ using namespace cgdem;
 using namespace cgdem::coupling;
 
 namespace {
-// EMMS.md gives its spot values to three significant figures: half a unit of the third digit (≤ 1.3e-3
+// The spot values are given to three significant figures: half a unit of the third digit (≤ 1.3e-3
 // relative) is the tightest check they allow.
 double halfLastDigit(double value) { return 0.5 * std::pow(10.0, std::floor(std::log10(value)) - 2); }
 
@@ -28,7 +29,7 @@ std::unique_ptr<EmmsCorrection> make(const std::string& name, CouplingParams p =
 
 TEST(Emms, Yang2003SpotValues) {
     auto yang = make("yang2003");
-    // EMMS.md spot values of ω; H_d = ω ε^2.65.
+    // Spot values of Yang et al. 2003's ω; H_d = ω ε^2.65.
     const std::pair<double, double> omega[] = {{0.80, 0.767}, {0.90, 0.0505}, {0.95, 0.0213}, {0.99, 0.672}};
     for (auto [eps, w] : omega) EXPECT_NEAR(yang->raw(eps, 5.0) / std::pow(eps, 2.65), w, halfLastDigit(w)) << eps;
     EXPECT_DOUBLE_EQ(yang->correction(0.6, 5.0), 1.0);   // Ergun side: no correction

@@ -1,4 +1,4 @@
-// VALIDATION.md §3 / EMMS.md: the EMMS-corrected drag reduces the bed expansion of a fine-powder column.
+// EMMS (Jurtz et al. 2020, Sec. 2.2): the EMMS-corrected drag reduces the bed expansion of a fine-powder column.
 //
 // A Geldart A powder (70 µm FCC-like, 1500 kg/m³, air) in a 42 × 42 mm column of 7 mm hexahedra, coarse-
 // grained at l = 40 (2.8 mm parcels, 2 760 of them, 32 mm of packed solids), fluidized at U = 0.1 m/s, about

@@ -1,4 +1,4 @@
-// The fluidization curve of the paper's glass (VALIDATION.md §3; Jurtz et al. 2020 Fig. 2: 1.52 mm,
+// The fluidization curve of the paper's glass (Jurtz et al. 2020 Fig. 2: 1.52 mm,
 // 2523 kg/m³, air, U_mf = 0.84 m/s), reduced to fit the suite: parcels of l = 3 poured into a square
 // column (tests/verification/FluidizationCurve.hpp), then two packed-bed levels and two plateau levels
 // (U ≥ 1.5 U_mf) with the gas stepped upward. U_mf from the intersection of the packed-bed branch
@@ -45,7 +45,7 @@ TEST(CouplingFluidizationCurve, MinimumFluidizationAndPlateau) {
     EXPECT_NEAR(figures.minimumFluidization, 0.84, 0.1 * 0.84);
     // The plateau level bubbles with a ΔP standard deviation of ~16 % of W/A and slug periods of a few
     // tenths of a second, so the mean of this 0.6 s window is uncertain by a few per cent: two variants of
-    // the gas solver's face weights for HbyA (full or local diagonal) gave -0.8 % and -3.6 %. The suite therefore checks 5 %; VALIDATION's 2 % is a
+    // the gas solver's face weights for HbyA (full or local diagonal) gave -0.8 % and -3.6 %. The suite therefore checks 5 %; the 2 % target is a
     // long-window figure of tests/bench/bench_fluidization_curve (-2.1 % over its window, reported in the
     // coupling issue's note).
     EXPECT_NEAR(figures.plateauError, 0.0, 0.05);

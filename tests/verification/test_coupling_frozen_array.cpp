@@ -1,5 +1,5 @@
-// Gas through a frozen regular array of parcels (VALIDATION.md §3 "frozen uniform array with prescribed
-// ε"): one parcel at the centre of every hexahedron of a slip-walled channel, sized so that the centroid
+// Gas through a frozen regular array of parcels (with prescribed
+// ε): one parcel at the centre of every hexahedron of a slip-walled channel, sized so that the centroid
 // voidage is the prescribed ε, held at rest. The coupling maps the voidage, evaluates the drag law at the
 // gas's slip and hands K_k = Σ K_i / V_k to the gas; in steady uniform flow Model A reduces to
 // ε dp/dx = −β u with u = U/ε, so the gas's pressure gradient must equal the law's closed form

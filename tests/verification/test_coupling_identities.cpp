@@ -1,4 +1,4 @@
-// VALIDATION.md §3 identities for every voidage and smoothing mode, on hexahedra and tetrahedra, with
+// The coupling's conservation identities for every voidage and smoothing mode, on hexahedra and tetrahedra, with
 // parcels straddling cells and parcels larger than cells:
 //   voidage:  Σ (1 − ε_k) V_k = Σ V_parcel (before clamping) to 1e-10 relative;
 //   momentum: Σ drag on parcels = − Σ_k V_k (S_k − K_k u_k), the drag source the gas receives, to 1e-10,

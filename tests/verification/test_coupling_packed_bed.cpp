@@ -1,4 +1,4 @@
-// Frozen random packed bed vs Ergun (VALIDATION.md §3): the paper's 1.52 mm glass (Jurtz et al. 2020) as
+// Frozen random packed bed vs Ergun: the paper's 1.52 mm glass (Jurtz et al. 2020) as
 // random non-overlapping particles (l = 1) at ε ≈ 0.4 filling a slip-walled channel (periodic packing,
 // so no wall layer of higher voidage), air through it at U/U_mf = 0.2, 0.5 and 0.8, U_mf from Ergun's
 // balance with the bed weight at the bed's ε. The gas's ΔP/L (Gidaspow drag, its Ergun branch, on the

@@ -1,4 +1,4 @@
-// Reproducibility of a coupled CFD-CGDEM run (DESIGN.md "Checkpoints", STYLE: results must not depend
+// Reproducibility of a coupled CFD-CGDEM run (restarts continue bitwise, results must not depend
 // on the thread count). A small bubbling bed (1500 parcels of 3 mm in 5 x 5 x 20 cells of 10 mm, air at
 // 1.6 m/s) exercises every piece of state the coupling carries from one gas step to the next: the
 // voidage of the two previous steps (d(eps)/dt of the gas continuity equation), the exchange coefficient

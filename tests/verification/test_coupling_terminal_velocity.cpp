@@ -1,4 +1,4 @@
-// A single parcel settling in a large quiescent box (VALIDATION.md §3): the coupling's drag and
+// A single parcel settling in a large quiescent box: the coupling's drag and
 // pressure-gradient (buoyancy) force, integrated by the DEM as in a coupled run, must bring the parcel
 // to the Schiller–Naumann terminal velocity solved here from (ρp − ρg) V g = 3π μ d v (1 + 0.15 Re^0.687):
 // at Re ≈ 0.1, 10 and 500 within 1 %, explicit at Δt = τ_p / 20 and implicit at Δt = 10 τ_p (stable and

@@ -1,4 +1,4 @@
-// A packed bed of a few thousand parcels settling in a box mesh (VALIDATION.md §1): it comes to rest with
+// A packed bed of a few thousand parcels settling in a box mesh: it comes to rest with
 // small overlap, the trajectories are bitwise identical for 1 and 2 threads, and the parcel accounting
 // balances.
 #include <gtest/gtest.h>

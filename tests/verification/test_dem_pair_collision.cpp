@@ -1,6 +1,6 @@
-// Head-on collisions of two parcels without gravity (VALIDATION.md §1): the effective restitution of both
-// contact models, momentum, the Hertz contact duration, coarse-graining contact scaling (L2 keeps e, L3
-// reported), and F_ij = −F_ji of the contact law.
+// Head-on collisions of two parcels without gravity (classic DEM verification problems): the effective
+// restitution of both contact models, momentum, the Hertz contact duration, coarse-graining contact scaling
+// (L2 keeps e, L3 reported), and F_ij = −F_ji of the contact law.
 #include <gtest/gtest.h>
 
 #include <algorithm>

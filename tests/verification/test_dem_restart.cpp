@@ -1,4 +1,4 @@
-// DEM checkpoint/restart (DESIGN.md "Checkpoints"): a pure-DEM run of 2N coupling steps and a run of N steps
+// DEM checkpoint/restart (bitwise continuation): a pure-DEM run of 2N coupling steps and a run of N steps
 // restarted for N more write byte-identical parcels_*.vtp files, and the restarted process provably
 // computed only the second half. The case exercises every piece of carried state: parcels pouring onto
 // walls (wall history slots), friction (tangential springs), EPSD rolling resistance (rolling springs),

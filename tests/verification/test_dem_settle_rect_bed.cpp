@@ -1,4 +1,4 @@
-// The pure-DEM settling case cases/settle_rect_bed at CI size (VALIDATION.md §1, issue 3): the paper's glass
+// The pure-DEM settling case cases/settle_rect_bed at CI size (issue 3): the paper's glass
 // at l = 3 poured into the rect_bed column settles with no parcel lost and a bed voidage in the range of a
 // random packing; and the bed-voidage measure itself is exact on a lattice whose voidage is known.
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// DEM time step and coarse-graining input rules (PHYSICS.md §4–5, VALIDATION.md §1): "auto" is 0.2 Δt_R of
+// DEM time step and coarse-graining input rules (Jurtz et al. 2020, Sec. 2.1): "auto" is 0.2 Δt_R of
 // the basis diameter, an explicit step above 0.3 Δt_R is refused unless forced, nonsense is refused.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -70,7 +70,7 @@ TEST(DemTimeStep, DampedVerletStabilityLimitMatchesTheIntegrator) {
     }
 }
 
-// PHYSICS.md §5: an L3 parcel contact is l times stiffer and sqrt(l) times more damped than the
+// Jurtz et al. 2020, Eq. 3: an L3 parcel contact is l times stiffer and sqrt(l) times more damped than the
 // parcel-sized particle's, so the auto step is 0.2 Δt_R(parcel) / sqrt(l) · f(ζ0 sqrt(l)) / f(ζ0),
 // f(ζ) = sqrt(1 + ζ²) − ζ, ζ0 = sqrt(5/6) |β_e| (Hertz–Mindlin); L2 keeps the parcel's Δt_R.
 TEST(DemTimeStep, L3AutoStepAccountsForTheScaledStiffnessAndDamping) {

@@ -1,6 +1,6 @@
-// A parcel against the walls of a box mesh (VALIDATION.md §1): free fall, single bounce restitution for
-// both models, repeated bounce heights, sliding to rolling, rolling-resistance stopping distance, and a
-// convex/concave feature check.
+// A parcel against the walls of a box mesh (classic DEM verification problems): free fall, single bounce
+// restitution for both models, repeated bounce heights, sliding to rolling, rolling-resistance stopping
+// distance, and a convex/concave feature check.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -211,9 +211,10 @@ TEST(DemWalls, SlidingToRollingWithTheWallFriction) {
 }
 
 TEST(DemWalls, CoarseGrainedParcelRollsAtThePrimarySurfaceSpeed) {
-    // Rotation of a parcel (PHYSICS.md §5): torque from the parcel radius l R0 and the scaled tangential force,
-    // inertia 2/5 m (l R0)² ∝ l⁵. Sliding ends at the primary particle's t = 2 u0 / (7 μ g) and the parcel then
-    // rolls at ω_CG = 5 u0 / (7 l R0) = ω0 / l: the surface speed of the primaries is kept, for l³ and l² contacts.
+    // Rotation of a parcel (Jurtz et al. 2020, Sec. 2.1): torque from the parcel radius l R0 and the scaled
+    // tangential force, inertia 2/5 m (l R0)² ∝ l⁵. Sliding ends at the primary particle's t = 2 u0 / (7 μ g) and
+    // the parcel then rolls at ω_CG = 5 u0 / (7 l R0) = ω0 / l: the surface speed of the primaries is kept, for l³
+    // and l² contacts.
     const double mu = 0.3, u0 = 0.5;
     for (const double exponent : {3.0, 2.0})
         for (const double l : {1.0, 3.0}) {

@@ -1,6 +1,6 @@
-// Continuity per step (VALIDATION.md §2: <= 1e-8 relative) in a developing channel flow whose voidage
+// Continuity per step (<= 1e-8 relative) in a developing channel flow whose voidage
 // changes in time and space (the d(eps)/dt term of the pressure equation), BDF2 and Euler, hex and
-// jittered tets; and 1 vs 2 threads give bitwise identical fields (DESIGN.md "Determinism").
+// jittered tets; and 1 vs 2 threads give bitwise identical fields.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// Gas at rest under gravity stays at rest on a jittered tetrahedral mesh (VALIDATION.md §2): with a
+// Gas at rest under gravity stays at rest on a jittered tetrahedral mesh: with a
 // non-uniform voidage, Model A's -eps grad p + eps rho g balances for the hydrostatic p whatever eps is,
 // and the solver must keep |u| < 1e-10 m/s while recovering p = p_out + rho |g| (z_top - z).
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// Lid-driven cavity at Re = U L / nu = 100 (VALIDATION.md §2): centre-line velocity profiles against
+// Lid-driven cavity at Re = U L / nu = 100: centre-line velocity profiles against
 // Ghia, Ghia & Shin (1982), J. Comput. Phys. 48, 387-411, Table I (u along the vertical centre line) and
 // Table II (v along the horizontal centre line), Re = 100 columns, within 2 % of the lid speed.
 // The 2-D problem is a one-cell-thick slab with slip walls front and back; the lid is a velocity inlet

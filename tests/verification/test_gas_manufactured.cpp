@@ -1,6 +1,6 @@
 // Manufactured solution for the volume-averaged momentum and continuity equations (Model A) with a
 // non-uniform voidage eps(x) and a uniform exchange coefficient K, on hexahedra, tetrahedra and prisms
-// (VALIDATION.md §2: observed L2 order of the velocity >= 1.8 over three refinements).
+// (observed L2 order of the velocity >= 1.8 over three refinements).
 //
 // The superficial velocity q = eps u = curl(0, 0, psi) + curl(psi2, 0, 0) is divergence-free, so steady
 // continuity holds exactly, and q . n = 0 on every side of the unit cube:

@@ -1,6 +1,6 @@
 // A porous block with fixed voidage eps and exchange coefficient K filling a slip-walled channel: Model A
 // in steady uniform flow reduces to eps dp/dx = -K u with the interstitial u = U / eps, so the pressure
-// drops by dP = K U L / eps^2 over a length L (VALIDATION.md §2 row "porous block", within 0.5 %), and the
+// drops by dP = K U L / eps^2 over a length L (within 0.5 %), and the
 // velocity stays uniform. Gravity points against the flow, adding the gas's hydrostatic head. (An embedded block, where K jumps, leaves a local cell-velocity overshoot next
 // to the interface with this Rhie-Chow form; see engine/gas/GasPressure.cpp.)
 #include <gtest/gtest.h>

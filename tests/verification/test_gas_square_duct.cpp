@@ -1,4 +1,4 @@
-// Laminar flow in a square duct (VALIDATION.md §2): a uniform inflow develops into the fully developed
+// Laminar flow in a square duct: a uniform inflow develops into the fully developed
 // profile whose centre-line velocity, from the series solution (White, Viscous Fluid Flow, 3rd ed.,
 // Eq. 3-48 and 3-50) for a duct of half-widths b = c, is
 //   u_c / U_mean = (16 c^2 / pi^3) sum_i (-1)^((i-1)/2) / i^3 [1 - 1/cosh(i pi b / 2c)]

@@ -1,5 +1,5 @@
 // Fully developed turbulent channel flow with the realizable k–epsilon model and standard wall
-// functions (VALIDATION.md §2). A half channel of height h (no-slip wall at y = 0, slip wall on the centre
+// functions. A half channel of height h (no-slip wall at y = 0, slip wall on the centre
 // plane y = h, one cell thick between slip walls in z), 24 h long. There are no periodic boundaries, so the
 // inlet takes the profile (u, k, e) of an interior column of the previous step (recycling), scaled to the
 // bulk velocity U_b: the steady state is the fully developed flow over the whole channel. The streamwise

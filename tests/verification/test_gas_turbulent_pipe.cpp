@@ -1,5 +1,5 @@
 // Fully developed turbulent flow in a circular pipe with the realizable k–epsilon model and standard wall
-// functions (VALIDATION.md §2), the pipe counterpart of test_gas_turbulent_channel.cpp. The pipe is
+// functions, the pipe counterpart of test_gas_turbulent_channel.cpp. The pipe is
 // tests/verification/meshes/pipe.geo, meshed through the project's gmsh path (io::loadMeshFile): D = 1 m,
 // 6 m long, an O-grid cross-section (a wall ring of uniform radial spacing around a square-and-four-blocks
 // core, 32 cells around) extruded in 12 hexahedral layers. There are no periodic boundaries, so each inlet

@@ -1,4 +1,4 @@
-// Quick versions of the paper's two scenes (Jurtz et al. 2020; VALIDATION.md §4): the real
+// Quick versions of the paper's two scenes (Jurtz et al. 2020, Fig. 2 and Sec. 3.2): the real
 // cases/rect_bed/case.toml and cases/psri_semicircular/case.toml, run through `cgdem run` with --set
 // overrides that shrink them to seconds (coarse mesh, larger l with the same bed mass or a shallower bed,
 // softer contacts, larger gas step, short end time). What a run must show: exit 0, no NaN, no lost or
