@@ -511,6 +511,7 @@ ParticleParams readParticles(Section& section, std::vector<Section>& classSectio
         SizeClassParams sizeClass;
         sizeClass.diameter = entry.take<double>("diameter");
         sizeClass.fraction = entry.take<double>("fraction");
+        sizeClass.scaleFactor = entry.takeOptional<double>("scale_factor");
         entry.expectAllTaken();
         for (const SizeClassParams& earlier : particles.sizeClasses)
             if (earlier.diameter == sizeClass.diameter)
@@ -914,9 +915,11 @@ std::string resolvedToml(const CaseParams& params) {
     if (params.gas) writeTable(out, "[gas]", "gas", gasValues(*params.gas));
     if (params.particles) {
         writeTable(out, "[particles]", "particles", particleValues(*params.particles));
-        for (const SizeClassParams& sizeClass : params.particles->sizeClasses)
-            writeTable(out, "[[particles.size_class]]", "particles.size_class",
-                       {{"diameter", sizeClass.diameter}, {"fraction", sizeClass.fraction}});
+        for (const SizeClassParams& sizeClass : params.particles->sizeClasses) {
+            Values values{{"diameter", sizeClass.diameter}, {"fraction", sizeClass.fraction}};
+            if (sizeClass.scaleFactor) values["scale_factor"] = *sizeClass.scaleFactor;
+            writeTable(out, "[[particles.size_class]]", "particles.size_class", values);
+        }
         writeTable(out, "[coarse_graining]", "coarse_graining", coarseGrainingValues(params.coarseGraining));
     }
     if (params.gas && params.particles) {

@@ -229,7 +229,10 @@ std::vector<SectionSchema> buildSchema() {
         "[[particles.size_class]]: one size class of a tabulated distribution (size_distribution = \"classes\").",
         {required(key("diameter", VT::Float, std::nullopt, positive(), "m", "Primary diameter of the class.")),
          required(key("fraction", VT::Float, std::nullopt, range(atLeast(0.0), atMost(1.0)), "-",
-                      "Share of the class by distribution_basis (number or volume); the fractions sum to 1."))},
+                      "Share of the class by distribution_basis (number or volume); the fractions sum to 1.")),
+         key("scale_factor", VT::Float, std::nullopt, range(atLeast(1.0)), "-",
+             "The class's own coarse-graining l (default coarse_graining.scale_factor): parcels of l d0 holding l^3 "
+             "primaries each, e.g. a coarser l for the fines; parcels of different l collide with l* = R*/R0*.")},
         when("size_distribution", {"classes"})});
 
     sections.push_back({"coarse_graining", SectionKind::Table, false, "Coarse graining of [particles] into parcels.",

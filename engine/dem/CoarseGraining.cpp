@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -125,22 +127,42 @@ DemTimeStep demTimeStep(const ParticleParams& particles, const CoarseGrainingRul
     if (!(particles.diameter > 0.0))
         throw InputError(fmt::format("particles.diameter: expected d > 0, got {}", particles.diameter));
     DemTimeStep result;
-    // The smallest primary of a size distribution has the shortest Rayleigh time.
-    const double smallest = SizeDistribution::fromParams(particles).smallest();
-    result.basisDiameter = rules.timeStepBasis == TimeStepBasis::Parcel ? smallest * rules.scaleFactor : smallest;
+    // The smallest primary of a size distribution has the shortest Rayleigh time; size classes of their own
+    // l each have their parcels' criteria, and the shortest governs (a contact of two classes has an l* and
+    // radii between theirs).
+    std::vector<std::pair<double, double>> candidates;   // (primary diameter, l)
+    for (const SizeClassParams& sizeClass : particles.sizeClasses)
+        if (sizeClass.scaleFactor && particles.sizeDistribution == "classes")
+            candidates.emplace_back(sizeClass.diameter, *sizeClass.scaleFactor);
+    if (!candidates.empty()) {
+        for (const SizeClassParams& sizeClass : particles.sizeClasses)
+            if (!sizeClass.scaleFactor) candidates.emplace_back(sizeClass.diameter, rules.scaleFactor);
+    } else {
+        candidates.emplace_back(SizeDistribution::fromParams(particles).smallest(), rules.scaleFactor);
+    }
     const double density = rules.parcelDensity > 0.0 ? rules.parcelDensity : particles.density;
-    result.basisRayleigh = rayleighTime(0.5 * result.basisDiameter, density, particles.youngsModulus,
-                                        particles.poissonRatio);
     // The Rayleigh criterion holds for a particle of the parcel's size and material (k = 2); under L3
     // scaling the parcel contact is l times stiffer and sqrt(l) times more damped than that (Jurtz
     // et al. 2020, Eq. 3), so its Rayleigh-equivalent time is shorter by scaledContactTimeFactor. Damping ratio of the
     // unscaled law: sqrt(5/6) |β_e| for Hertz–Mindlin (LIGGGHTS), |β_e| for the linear spring–dashpot.
     const double beta = std::abs(dampingBeta(rules.restitution));
     const double zeta0 = particles.contact == "linear_spring_dashpot" ? beta : std::sqrt(5.0 / 6.0) * beta;
-    result.contactFactor = scaledContactTimeFactor(rules.scaleFactor, rules.forceExponent, zeta0);
-    const double parcelRayleigh = rayleighTime(0.5 * smallest * rules.scaleFactor, density,
-                                               particles.youngsModulus, particles.poissonRatio);
-    result.rayleigh = std::min(result.basisRayleigh, result.contactFactor * parcelRayleigh);
+    result.rayleigh = std::numeric_limits<double>::infinity();
+    for (const auto& [primary, scale] : candidates) {
+        const double basisDiameter = rules.timeStepBasis == TimeStepBasis::Parcel ? primary * scale : primary;
+        const double basisRayleigh =
+            rayleighTime(0.5 * basisDiameter, density, particles.youngsModulus, particles.poissonRatio);
+        const double contactFactor = scaledContactTimeFactor(rules.piScaling ? 1.0 : scale, rules.forceExponent, zeta0);
+        const double parcelRayleigh =
+            rayleighTime(0.5 * primary * scale, density, particles.youngsModulus, particles.poissonRatio);
+        const double rayleigh = std::min(basisRayleigh, contactFactor * parcelRayleigh);
+        if (rayleigh < result.rayleigh) {
+            result.rayleigh = rayleigh;
+            result.basisDiameter = basisDiameter;
+            result.basisRayleigh = basisRayleigh;
+            result.contactFactor = contactFactor;
+        }
+    }
     if (!time.demDt) {
         result.automatic = true;
         result.dt = 0.2 * result.rayleigh;

@@ -4,6 +4,8 @@
 // (R0* = R*/l, m0* = m*/l³) at overlap δ/l and spring δ_t/l with the parcels' relative velocity, times l^k.
 // In parcel terms: F_n = l^k F_n0, k_t = l^(k−1) k_t0, γ_t = l^k γ_t0, and the same Coulomb limit.
 // Used for parcel pairs and parcel–wall contacts alike (a wall has v = ω = 0, R* = R_i, m* = m_i).
+// Size classes of their own l give a contact its own l (PairProperties::scaleFactor): l* = R*/R0*, the
+// ratio of the parcels' effective radius to their primaries', which is l for two parcels of one l.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
@@ -36,6 +38,7 @@ public:
 private:
     const NormalContactModel* model_;
     double scale_;
+    double forceExponent_;      // k
     double forceFactor_;        // l^k
 };
 

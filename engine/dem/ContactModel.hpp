@@ -19,6 +19,7 @@ struct PairProperties {
     double beta = 0.0;       // β_e = ln e / sqrt(ln² e + π²), in (-1, 0]
     double friction = 0.0;   // sliding friction μ
     double characteristicVelocity = 1.0;   // V_c of the linear spring–dashpot [m/s]
+    double scaleFactor = 0.0;   // l of this contact when the parcels' l differ by size class; 0 = the law's own
 };
 
 // β_e from a restitution coefficient e in (0, 1].

@@ -21,10 +21,34 @@ std::size_t parcelCount(const ParticleParams& particles, double scaleFactor) {
     return static_cast<std::size_t>(std::llround(static_cast<double>(particles.count) / std::pow(scaleFactor, 3)));
 }
 
+namespace {
+// The primary diameter of each parcel to insert, largest first. Size classes of their own l hold n_c / l_c³
+// parcels per primary of the whole (n_c the classes' number fractions of primaries), so their parcels are
+// allotted by those weights; `count` is of primaries (divided by the classes' l³) or of parcels.
+std::vector<double> parcelDiameters(const DemSystem& dem, const ParticleParams& particles) {
+    const SizeDistribution sizes = SizeDistribution::fromParams(particles);
+    if (dem.settings().classScaleFactors.empty())
+        return sizes.sample(parcelCount(particles, dem.settings().coarseGraining.scaleFactor), particles.seed);
+    const std::vector<double>& diameters = sizes.classDiameters();
+    std::vector<double> weights;
+    double parcelsPerPrimary = 0.0;
+    for (std::size_t c = 0; c < diameters.size(); ++c) {
+        weights.push_back(sizes.classNumberFractions()[c] / std::pow(dem.scaleFactorOf(diameters[c]), 3));
+        parcelsPerPrimary += weights.back();
+    }
+    for (double& w : weights) w /= parcelsPerPrimary;
+    const std::size_t count =
+        particles.countOf == "parcels"
+            ? static_cast<std::size_t>(particles.count)
+            : static_cast<std::size_t>(std::llround(static_cast<double>(particles.count) * parcelsPerPrimary));
+    return SizeDistribution::classes(diameters, weights, "number").sample(count, particles.seed);
+}
+} // namespace
+
 void fillFromParams(DemSystem& dem, const CaseParams& params, const mesh::Mesh& mesh) {
     const ParticleParams& particles = *params.particles;
-    const std::size_t count = parcelCount(particles, dem.settings().coarseGraining.scaleFactor);
-    if (count == 0) return;
+    const std::vector<double> diameters = parcelDiameters(dem, particles);
+    if (diameters.empty()) return;
     Vec3 lo = mesh.points.front(), hi = lo;
     for (const Vec3& p : mesh.points) { lo = lo.cwiseMin(p); hi = hi.cwiseMax(p); }
     FillBox box{lo, hi};
@@ -66,7 +90,6 @@ void fillFromParams(DemSystem& dem, const CaseParams& params, const mesh::Mesh& 
         }
         return true;
     };
-    const std::vector<double> diameters = SizeDistribution::fromParams(particles).sample(count, particles.seed);
     if (particles.fillPattern == "lattice")
         fillLattice(dem, box, diameters, particles.fillSolidsFraction, particles.seed, inside);
     else

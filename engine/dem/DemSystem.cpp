@@ -55,6 +55,23 @@ DemSettings DemSettings::fromParams(const CaseParams& params) {
     s.rollingFriction = p.rollingFriction;
     s.rollingDamping = p.rollingDamping;
     s.characteristicVelocity = p.characteristicVelocity;
+    if (p.sizeDistribution == "classes") {
+        bool own = false;
+        for (const SizeClassParams& sizeClass : p.sizeClasses) {
+            const double l = sizeClass.scaleFactor.value_or(s.coarseGraining.scaleFactor);
+            requireRange(l >= 1.0 && std::isfinite(l), "particles.size_class.scale_factor", "l ≥ 1", l);
+            own = own || l != s.coarseGraining.scaleFactor;
+            s.classScaleFactors.emplace_back(sizeClass.diameter, l);
+        }
+        if (!own) s.classScaleFactors.clear();
+        if (own && s.coarseGraining.piScaling)
+            throw InputError("particles.size_class.scale_factor: Π scaling has one gas viscosity l μ, so one l for all "
+                             "parcels; remove the classes' scale_factor or use coarse_graining.contact_scaling");
+        if (own && (s.coarseGraining.contactScaling == ContactScaling::Restitution ||
+                    s.coarseGraining.contactScaling == ContactScaling::RestitutionL3))
+            throw InputError("particles.size_class.scale_factor: the restitution scalings give e_CG of one l (Lu & "
+                             "Benyahia); with classes of their own l use contact_scaling = \"l3\" or \"l2\"");
+    }
     for (const BoundaryParams& b : params.boundaries) {
         if (b.type == "pressure_outlet") continue;
         if (!b.wallYoungsModulus && !b.wallPoissonRatio && !b.wallRestitution && !b.wallFriction && !b.wallRollingFriction)
@@ -120,6 +137,7 @@ DemSystem::DemSystem(DemSettings settings)
     effectiveYoungs_ = youngs / (2.0 * (1.0 - nu * nu));
     effectiveShear_ = youngs / (2.0 * 2.0 * (2.0 - nu) * (1.0 + nu));
     beta_ = dampingBeta(settings_.coarseGraining.restitution);
+    ownContactScales_ = !settings_.classScaleFactors.empty() && !settings_.coarseGraining.piScaling;
     wallMaterials_.push_back({effectiveYoungs_, effectiveShear_, beta_, settings_.friction, settings_.rollingFriction});
     // Two materials (LIGGGHTS conventions): 1/Y* = (1 − ν_p²)/Y_p + (1 − ν_w²)/Y_w,
     // 1/G* = 2 (2 − ν_p)(1 + ν_p)/Y_p + 2 (2 − ν_w)(1 + ν_w)/Y_w. A wall stiffer than the parcels raises Y* by at
@@ -141,8 +159,14 @@ int DemSystem::wallMaterialIndex(const std::string& patch) const {
     return 0;
 }
 
+double DemSystem::scaleFactorOf(double primaryDiameter) const {
+    for (const auto& [d0, l] : settings_.classScaleFactors)
+        if (d0 == primaryDiameter) return l;
+    return settings_.coarseGraining.scaleFactor;
+}
+
 std::size_t DemSystem::insert(const Vec3& position, const Vec3& velocity, double primaryDiameter) {
-    const double l = settings_.coarseGraining.scaleFactor;
+    const double l = scaleFactorOf(primaryDiameter);
     const double radius = 0.5 * l * primaryDiameter;
     const double mass = settings_.density * (4.0 / 3.0) * M_PI * radius * radius * radius;
     const std::size_t i = parcels.add(position, velocity, radius, mass, primaryDiameter, l, 0, nextId_++);
@@ -206,7 +230,18 @@ PairProperties DemSystem::contactProperties(double radius, double mass, double y
 PairProperties DemSystem::pairProperties(std::size_t i, std::size_t j) const {
     const double ri = parcels.radius[i], rj = parcels.radius[j];
     const double mi = parcels.mass[i], mj = parcels.mass[j];
-    return contactProperties(ri * rj / (ri + rj), mi * mj / (mi + mj), effectiveYoungs_, effectiveShear_);
+    PairProperties p = contactProperties(ri * rj / (ri + rj), mi * mj / (mi + mj), effectiveYoungs_, effectiveShear_);
+    if (ownContactScales_) {
+        // Parcels of different l: the primaries' effective radius R0* from R_i / l_i, and l* = R* / R0*.
+        const double li = parcels.scaleFactor[i], lj = parcels.scaleFactor[j];
+        if (li == lj) {
+            p.scaleFactor = li;
+        } else {
+            const double primaryI = ri / li, primaryJ = rj / lj;
+            p.scaleFactor = p.radius / (primaryI * primaryJ / (primaryI + primaryJ));
+        }
+    }
+    return p;
 }
 
 // A wall is a partner of infinite radius and mass: R* = R_i, m* = m_i (as in LIGGGHTS).
@@ -215,6 +250,7 @@ PairProperties DemSystem::wallProperties(std::size_t i, int material) const {
     PairProperties p = contactProperties(parcels.radius[i], parcels.mass[i], wall.youngs, wall.shear);
     p.beta = wall.beta;
     p.friction = wall.friction;
+    if (ownContactScales_) p.scaleFactor = parcels.scaleFactor[i];
     return p;
 }
 

@@ -52,6 +52,9 @@ struct DemSettings {
     double characteristicVelocity = 1.0;
     int sortInterval = 10;             // neighbour rebuilds between spatial sorts of the parcels (0 = never)
     std::vector<WallMaterial> wallMaterials;   // patches with their own parcel–wall properties
+    // Size classes with their own scale factor: (primary diameter, l) of every class, when any class's l
+    // differs from coarseGraining.scaleFactor; empty otherwise (every parcel has that l).
+    std::vector<std::pair<double, double>> classScaleFactors;
 
     // Validated settings of a case (InputError naming the key on bad values).
     static DemSettings fromParams(const CaseParams& params);
@@ -90,6 +93,8 @@ public:
 
     // Adds one parcel of this system's material with diameter l d0 at rest; counts it as inserted.
     std::size_t insert(const Vec3& position, const Vec3& velocity, double primaryDiameter);
+    // The l of a parcel of primaries d0: its size class's, else the coarse graining's.
+    double scaleFactorOf(double primaryDiameter) const;
     // Removes the parcels with remove[i] set, counted as exited (through an outlet) or lost (elsewhere).
     void remove(const std::vector<char>& removeMask, bool exited);
 
@@ -170,6 +175,8 @@ private:
     std::unique_ptr<RollingModel> rolling_;
     ContactLaw law_;
     double effectiveYoungs_ = 0.0, effectiveShear_ = 0.0, beta_ = 0.0;
+    // Size classes of their own l (and no Π scaling): every contact carries its own l (ContactLaw.hpp).
+    bool ownContactScales_ = false;
     struct WallContactMaterial {
         double youngs = 0.0, shear = 0.0, beta = 0.0, friction = 0.0, rollingFriction = 0.0;   // Y*, G*, β_e, μ, μ_r
     };

@@ -13,14 +13,22 @@
 
 namespace cgdem::dem {
 
+namespace {
+// l d0 of the largest parcel the diameters make (size classes may carry their own l).
+double largestParcelDiameter(const DemSystem& dem, std::span<const double> primaryDiameters) {
+    double largest = 0.0;
+    for (const double d0 : primaryDiameters) largest = std::max(largest, dem.scaleFactorOf(d0) * d0);
+    return largest;
+}
+} // namespace
+
 std::size_t fillBox(DemSystem& dem, const FillBox& box, std::span<const double> primaryDiameters, unsigned seed,
                     std::size_t attemptsPerParcel, const std::function<bool(const Vec3&, double)>& accept) {
-    const double scale = dem.settings().coarseGraining.scaleFactor;
     const std::size_t count = primaryDiameters.size();
     if (count == 0) return 0;
     // The draws are those of std::uniform_real_distribution(lower, upper) per axis, u (b − a) + a, z first:
     // the fills (and so the runs) of earlier versions, whose compiler drew the three axes right to left.
-    const double largest = scale * *std::max_element(primaryDiameters.begin(), primaryDiameters.end());
+    const double largest = largestParcelDiameter(dem, primaryDiameters);
     if (!((box.upper - box.lower).array() > largest).all())
         throw InputError(fmt::format("particles.fill: the box is smaller than one parcel of diameter {:.4g} m", largest));
     std::mt19937_64 rng(seed);
@@ -43,7 +51,7 @@ std::size_t fillBox(DemSystem& dem, const FillBox& box, std::span<const double> 
     std::size_t placed = 0;
     const std::size_t maxAttempts = attemptsPerParcel * count;
     for (std::size_t attempt = 0; placed < count && attempt < maxAttempts; ++attempt) {
-        const double radius = 0.5 * scale * primaryDiameters[placed];
+        const double radius = 0.5 * dem.scaleFactorOf(primaryDiameters[placed]) * primaryDiameters[placed];
         const Vec3 lower = box.lower + Vec3::Constant(radius), upper = box.upper - Vec3::Constant(radius);
         Vec3 x;
         for (int axis = 2; axis >= 0; --axis) x[axis] = unit(rng) * (upper[axis] - lower[axis]) + lower[axis];
@@ -81,8 +89,7 @@ std::size_t fillLattice(DemSystem& dem, const FillBox& box, std::span<const doub
                         double solidsFraction, unsigned seed, const std::function<bool(const Vec3&, double)>& accept) {
     const std::size_t count = primaryDiameters.size();
     if (count == 0) return 0;
-    const double diameter =
-        dem.settings().coarseGraining.scaleFactor * *std::max_element(primaryDiameters.begin(), primaryDiameters.end());
+    const double diameter = largestParcelDiameter(dem, primaryDiameters);
     const double radius = 0.5 * diameter;
     const double touching = std::numbers::pi / (3.0 * std::numbers::sqrt2);
     if (!(solidsFraction > 0.0 && solidsFraction <= touching))

@@ -43,6 +43,9 @@ public:
     double sauterDiameter() const { return moment(3) / moment(2); }
     double medianByNumber() const;
     double medianByVolume() const;
+    // Size classes (largest first) and their number fractions; empty for the continuous forms.
+    const std::vector<double>& classDiameters() const { return classDiameters_; }
+    const std::vector<double>& classNumberFractions() const { return classNumberFractions_; }
     // `count` diameters drawn by number with a seeded generator (deterministic for a seed), largest first.
     std::vector<double> sample(std::size_t count, unsigned seed) const;
 

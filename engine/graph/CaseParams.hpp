@@ -70,6 +70,7 @@ struct GasParams {
 struct SizeClassParams {
     double diameter = 0.0;   // primary diameter of the class [m]
     double fraction = 0.0;   // its share by number or by volume (particles.distribution_basis)
+    std::optional<double> scaleFactor;   // its own coarse-graining l (default coarse_graining.scale_factor)
 
     friend bool operator==(const SizeClassParams&, const SizeClassParams&) = default;
 };

@@ -781,3 +781,20 @@ TEST(ConfigErrors, PiScalingWithAContactScalingOrWithoutGas) {
     expectBadLine("pi_dem.toml", minimal + particlesBlock + "[coarse_graining]\nscale_factor = 3\nproperty_scaling = \"pi\"\n",
                   "property_scaling", {"coarse_graining.property_scaling", "needs a [gas] section"});
 }
+
+TEST(Config, SizeClassScaleFactorsReadAndRoundTrip) {
+    const std::string content = minimal +
+                                "[particles]\ncount = 1000\nfill = \"below 0.15\"\nsize_distribution = \"classes\"\n"
+                                "[[particles.size_class]]\ndiameter = 1.0e-3\nfraction = 0.3\nscale_factor = 6.0\n"
+                                "[[particles.size_class]]\ndiameter = 2.0e-3\nfraction = 0.7\n";
+    const CaseParams params = loadConfig(writeFile(scratch(), "own_l.toml", content));
+    ASSERT_EQ(params.particles->sizeClasses.size(), 2u);
+    EXPECT_EQ(params.particles->sizeClasses[0].scaleFactor, 6.0);
+    EXPECT_FALSE(params.particles->sizeClasses[1].scaleFactor.has_value());
+    const CaseParams again = loadConfig(writeFile(scratch(), "case.toml", resolvedToml(params)));
+    EXPECT_EQ(again.particles->sizeClasses, params.particles->sizeClasses);
+    std::string belowOne = content;
+    belowOne.replace(belowOne.find("scale_factor = 6.0"), 18, "scale_factor = 0.5");
+    expectBadLine("below_one.toml", belowOne, "scale_factor",
+                  {"particles.size_class[1].scale_factor", "1 <= scale_factor"});
+}

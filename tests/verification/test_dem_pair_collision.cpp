@@ -166,3 +166,56 @@ TEST(DemPairCollision, ObliqueImpactConservesLinearAndAngularMomentum) {
     for (std::size_t p = 0; p < dem.neighbours.pairCount(); ++p)
         for (int d = 0; d < 3; ++d) EXPECT_EQ(dem.pairs.torqueFirst[p][d], dem.pairs.torqueSecond[p][d]);
 }
+
+TEST(DemPairCollision, ParcelsOfDifferentScaleFactorsCollideWithTheirEffectiveL) {
+    // Size classes of their own l: a 4 mm parcel of 2 mm primaries (l = 2) meets a 4 mm parcel of 1 mm primaries
+    // (l = 4). The contact takes l* = R*/R0*: R0i = 1 mm and R0j = 0.5 mm give R0* = 1/3 mm, R* = 1 mm, so
+    // l* = 3. Under l² scaling the Hertz law does not depend on l (F = l² F0(δ/l) with R0 = R/l): e is kept
+    // exactly, as for parcels of one l; momentum is conserved; under l³ the pair behaves as l = 3 parcels.
+    for (const double exponent : {2.0, 3.0}) {
+        DemSettings s = demtest::baseSettings("hertz_mindlin", 0.8);
+        s.coarseGraining.scaleFactor = 2.0;
+        s.coarseGraining.forceExponent = exponent;
+        s.classScaleFactors = {{2e-3, 2.0}, {1e-3, 4.0}};
+        DemSystem dem(s);
+        EXPECT_EQ(dem.scaleFactorOf(1e-3), 4.0);
+        EXPECT_EQ(dem.scaleFactorOf(2e-3), 2.0);
+        const double r = 2e-3, speed = 0.5;
+        dem.insert(Vec3(-r - 1e-9, 0, 0), Vec3(0.5 * speed, 0, 0), 2e-3);
+        dem.insert(Vec3(r + 1e-9, 0, 0), Vec3(-0.5 * speed, 0, 0), 1e-3);
+        ASSERT_EQ(dem.parcels.radius[0], r);
+        ASSERT_EQ(dem.parcels.radius[1], r);
+        EXPECT_NEAR(dem.pairProperties(0, 1).scaleFactor, 3.0, 1e-12);
+        const double mass = dem.parcels.mass[0];
+        const double effectiveYoungs = s.youngsModulus / (2.0 * (1.0 - s.poissonRatio * s.poissonRatio));
+        const double dt = hertzContactTime(0.5 * mass, 0.5 * r, effectiveYoungs * 3.0, speed) / 2000.0;
+        long contactSteps = 0;
+        for (int k = 0; k < 40000; ++k) {
+            dem.step(dt, k);
+            const double gap = (dem.parcels.position[1] - dem.parcels.position[0]).norm() - 2.0 * r;
+            if (gap < 0.0) ++contactSteps;
+            else if (contactSteps > 0 && gap > 0.01 * r) break;
+        }
+        const double restitution = (dem.parcels.velocity[1].x() - dem.parcels.velocity[0].x()) / speed;
+        const double momentum = (dem.parcels.velocity[0] + dem.parcels.velocity[1]).norm() * mass;
+        std::printf("l = 2 with l = 4, k = %g: e_eff %.4f (e = 0.8), contact %.4g s\n", exponent, restitution, contactSteps * dt);
+        EXPECT_LT(momentum, 1e-12 * mass * speed);
+        if (exponent == 2.0) {
+            EXPECT_NEAR(restitution, 0.8, 0.005 * 0.8);
+        } else {
+            // The same pair as two parcels of l = 3 (one class): the same e_eff to rounding.
+            DemSettings one = demtest::baseSettings("hertz_mindlin", 0.8);
+            one.coarseGraining.scaleFactor = 3.0;
+            one.coarseGraining.forceExponent = 3.0;
+            DemSystem same(one);
+            same.insert(Vec3(-r - 1e-9, 0, 0), Vec3(0.5 * speed, 0, 0), r * 2.0 / 3.0);
+            same.insert(Vec3(r + 1e-9, 0, 0), Vec3(-0.5 * speed, 0, 0), r * 2.0 / 3.0);
+            for (int k = 0; k < 40000; ++k) {
+                same.step(dt, k);
+                if ((same.parcels.position[1] - same.parcels.position[0]).norm() - 2.0 * r > 0.01 * r) break;
+            }
+            const double sameRestitution = (same.parcels.velocity[1].x() - same.parcels.velocity[0].x()) / speed;
+            EXPECT_NEAR(restitution, sameRestitution, 1e-3);
+        }
+    }
+}

@@ -111,47 +111,66 @@ TEST(SettleRectBed, LogNormalBedSettlesWithItsSauterMeanAndTheStepOfItsSmallestP
     EXPECT_LT(summary.at("health.max_overlap_rel").get<double>(), 0.02);
 }
 
-TEST(SettleRectBed, SizeClassBedCarriesTheTableSauterMeanAndTheStepOfItsSmallestClass) {
-    // cases/settle_rect_bed with three sieve fractions by mass (1.0, 1.52, 2.0 mm: 25, 50, 25 %) in place of
-    // the one diameter: the parcels are allotted to the classes, so the fill's d32 is the table's, and the
-    // automatic step is that of the smallest class.
+namespace {
+// cases/settle_rect_bed with the size classes `table` ([[particles.size_class]] entries) in place of its one
+// diameter, written to a fresh case folder `name`, loaded with the overrides.
+CaseParams classesCase(const std::string& name, const std::string& table, const std::vector<std::string>& overrides) {
     std::ifstream in(fs::path(CGDEM_SOURCE_DIR) / "cases/settle_rect_bed/case.toml");
     std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     auto replace = [&text](const std::string& from, const std::string& to) {
         const auto at = text.find(from);
-        ASSERT_NE(at, std::string::npos) << from;
-        text.replace(at, from.size(), to);
+        EXPECT_NE(at, std::string::npos) << from;
+        if (at != std::string::npos) text.replace(at, from.size(), to);
     };
     replace("file = \"../rect_bed/rect_bed.geo\"",
             "file = \"" + (fs::path(CGDEM_SOURCE_DIR) / "cases/rect_bed/rect_bed.geo").string() + "\"");
     replace("diameter = 1.52e-3\n", "size_distribution = \"classes\"\n");
-    text += "\n[[particles.size_class]]\ndiameter = 1.0e-3\nfraction = 0.25\n"
-            "[[particles.size_class]]\ndiameter = 1.52e-3\nfraction = 0.5\n"
-            "[[particles.size_class]]\ndiameter = 2.0e-3\nfraction = 0.25\n";
-    const fs::path dir = fs::path(CGDEM_TEST_TMP) / "settle_classes_case";
+    text += "\n" + table;
+    const fs::path dir = fs::path(CGDEM_TEST_TMP) / name;
     fs::create_directories(dir);
     std::ofstream(dir / "case.toml") << text;
-    const std::vector<std::string> overrides{"particles.count=72900", "particles.fill=box [0, 0, 0] [0.15, 0.15, 0.03]",
-                                             "time.end=0.3", "output.vtk_interval=0"};
-    const CaseParams params = io::loadConfig(dir, overrides);
-    const fs::path out = fs::path(CGDEM_TEST_TMP) / "settle_classes";
+    return io::loadConfig(dir, overrides);
+}
+
+io::SummaryJson runParams(const CaseParams& params, const fs::path& out) {
     fs::remove_all(out);
     io::RunOptions options;
     options.quiet = true;
     options.threads = 2;
     options.outDir = out;
     io::runCase(params, options);
-    const auto summary = io::SummaryJson::read(out / "summary.json");
+    return io::SummaryJson::read(out / "summary.json");
+}
+
+// The automatic DEM step of a bed of primaries d0 alone at scale factor l (the case's contact scaling).
+double stepOfClass(const CaseParams& params, double d0, double l) {
+    ParticleParams alone = *params.particles;
+    alone.sizeDistribution = "monodisperse";
+    alone.sizeClasses.clear();
+    alone.diameter = d0;
+    CoarseGrainingParams coarse = params.coarseGraining;
+    coarse.scaleFactor = l;
+    return dem::demTimeStep(alone, dem::resolveCoarseGraining(alone, coarse), params.time).dt;
+}
+} // namespace
+
+TEST(SettleRectBed, SizeClassBedCarriesTheTableSauterMeanAndTheStepOfItsSmallestClass) {
+    // Three sieve fractions by mass (1.0, 1.52, 2.0 mm: 25, 50, 25 %) in place of the one diameter: the parcels
+    // are allotted to the classes, so the fill's d32 is the table's, and the automatic step is that of the
+    // smallest class.
+    const CaseParams params = classesCase("settle_classes_case",
+                                          "[[particles.size_class]]\ndiameter = 1.0e-3\nfraction = 0.25\n"
+                                          "[[particles.size_class]]\ndiameter = 1.52e-3\nfraction = 0.5\n"
+                                          "[[particles.size_class]]\ndiameter = 2.0e-3\nfraction = 0.25\n",
+                                          {"particles.count=72900", "particles.fill=box [0, 0, 0] [0.15, 0.15, 0.03]",
+                                           "time.end=0.3", "output.vtk_interval=0"});
+    const auto summary = runParams(params, fs::path(CGDEM_TEST_TMP) / "settle_classes");
     EXPECT_EQ(summary.at("parcels").get<long>(), 2700);
     EXPECT_EQ(summary.at("conservation.parcels_lost").get<long>(), 0);
     const double tableSauter = 1.0 / (0.25 / 1.0e-3 + 0.5 / 1.52e-3 + 0.25 / 2.0e-3);
     // Allotted to within one parcel per class of 2 700: the d32 of the fill is the table's to 1e-3.
     EXPECT_NEAR(summary.at("particles.sauter_diameter_m").get<double>() / tableSauter, 1.0, 1e-3);
-    ParticleParams smallestOnly = *params.particles;
-    smallestOnly.sizeDistribution = "monodisperse";
-    smallestOnly.diameter = 1.0e-3;
-    const double expectedDt =
-        dem::demTimeStep(smallestOnly, dem::resolveCoarseGraining(smallestOnly, params.coarseGraining), params.time).dt;
+    const double expectedDt = stepOfClass(params, 1.0e-3, 3.0);
     const double voidage = summary.at("bed.settled_voidage").get<double>();
     std::printf("size classes: d32 %.4f mm (table %.4f mm), dt %.4g s (smallest class %.4g s), voidage %.4f, max overlap %.4f\n",
                 summary.at("particles.sauter_diameter_m").get<double>() * 1e3, tableSauter * 1e3,
@@ -161,5 +180,38 @@ TEST(SettleRectBed, SizeClassBedCarriesTheTableSauterMeanAndTheStepOfItsSmallest
     EXPECT_GT(summary.at("time.dt_dem_s").get<double>(), 0.95 * expectedDt);
     EXPECT_GT(voidage, 0.30);
     EXPECT_LT(voidage, 0.50);
+    EXPECT_LT(summary.at("health.max_overlap_rel").get<double>(), 0.02);
+}
+
+TEST(SettleRectBed, SizeClassesOfTheirOwnScaleFactorHoldTheirPrimariesInEqualParcels) {
+    // Fines of 1 mm at l = 6 and coarse 2 mm at the case's l = 3 (30 and 70 % by mass): both make 6 mm parcels. Of
+    // 291 600 primaries (3 484 parcels, about five parcel layers), class c gets N n_c / l_c³ parcels (n_c its number fraction), so the parcels still hold the
+    // table's primaries: their number, their d32, and a step no longer than either class's alone.
+    const CaseParams params = classesCase("settle_own_l_case",
+                                          "[[particles.size_class]]\ndiameter = 1.0e-3\nfraction = 0.3\nscale_factor = 6.0\n"
+                                          "[[particles.size_class]]\ndiameter = 2.0e-3\nfraction = 0.7\n",
+                                          {"particles.count=291600", "particles.fill=box [0, 0, 0] [0.15, 0.15, 0.1]",
+                                           "time.end=0.3", "output.vtk_interval=0"});
+    const auto summary = runParams(params, fs::path(CGDEM_TEST_TMP) / "settle_own_l");
+    const double fines = 0.3 / 1.0, coarse = 0.7 / 8.0;   // number weights f / d³ (mm)
+    const double nFines = fines / (fines + coarse), nCoarse = coarse / (fines + coarse);
+    const long expectedParcels = std::lround(291600 * (nFines / 216.0 + nCoarse / 27.0));
+    EXPECT_EQ(summary.at("parcels").get<long>(), expectedParcels);
+    EXPECT_EQ(summary.at("conservation.parcels_lost").get<long>(), 0);
+    // One parcel more or fewer in a class is up to 216 primaries.
+    EXPECT_NEAR(summary.at("particles_represented").get<double>(), 291600.0, 216.0);
+    const double tableSauter = 1.0 / (0.3 / 1.0e-3 + 0.7 / 2.0e-3);
+    EXPECT_NEAR(summary.at("particles.sauter_diameter_m").get<double>() / tableSauter, 1.0, 0.01);
+    const double expectedDt = std::min(stepOfClass(params, 1.0e-3, 6.0), stepOfClass(params, 2.0e-3, 3.0));
+    std::printf("own-l classes: %ld parcels, %.0f primaries, d32 %.4f mm (table %.4f mm), dt %.4g s (classes %.4g, %.4g s), "
+                "voidage %.4f, max overlap %.4f\n", summary.at("parcels").get<long>(),
+                summary.at("particles_represented").get<double>(), summary.at("particles.sauter_diameter_m").get<double>() * 1e3,
+                tableSauter * 1e3, summary.at("time.dt_dem_s").get<double>(), stepOfClass(params, 1.0e-3, 6.0),
+                stepOfClass(params, 2.0e-3, 3.0), summary.at("bed.settled_voidage").get<double>(),
+                summary.at("health.max_overlap_rel").get<double>());
+    EXPECT_LE(summary.at("time.dt_dem_s").get<double>(), expectedDt * (1.0 + 1e-12));
+    EXPECT_GT(summary.at("time.dt_dem_s").get<double>(), 0.95 * expectedDt);
+    EXPECT_GT(summary.at("bed.settled_voidage").get<double>(), 0.30);
+    EXPECT_LT(summary.at("bed.settled_voidage").get<double>(), 0.50);
     EXPECT_LT(summary.at("health.max_overlap_rel").get<double>(), 0.02);
 }

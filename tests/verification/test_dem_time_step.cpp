@@ -9,6 +9,7 @@
 
 #include "engine/dem/CoarseGraining.hpp"
 #include "engine/dem/ContactModel.hpp"
+#include "engine/dem/DemSystem.hpp"
 #include "engine/dem/RollingModel.hpp"
 #include "mesh/InputError.hpp"
 
@@ -182,4 +183,42 @@ TEST(DemTimeStep, PiScalingCollidesAsParticlesOfTheParcelSizeAndScaledDensity) {
     cg.propertyScaling = "psi";
     EXPECT_THAT([&] { resolveCoarseGraining(p, cg, 1.2); },
                 ::testing::ThrowsMessage<InputError>(::testing::HasSubstr("coarse_graining.property_scaling")));
+}
+
+TEST(DemTimeStep, SizeClassesOfTheirOwnScaleFactorTakeTheShortestClassStepOrAreRefusedWhereNoOneLExists) {
+    CaseParams params;
+    params.particles = glass();
+    params.particles->sizeDistribution = "classes";
+    params.particles->distributionBasis = "volume";
+    params.particles->sizeClasses = {{1.0e-3, 0.3, 6.0}, {2.0e-3, 0.7, std::nullopt}};
+    params.particles->diameter = 1.0 / (0.3 / 1.0e-3 + 0.7 / 2.0e-3);
+    params.coarseGraining.scaleFactor = 3.0;
+    const DemSettings settings = DemSettings::fromParams(params);
+    ASSERT_EQ(settings.classScaleFactors.size(), 2u);
+    EXPECT_EQ(settings.classScaleFactors[0], std::make_pair(1.0e-3, 6.0));
+    EXPECT_EQ(settings.classScaleFactors[1], std::make_pair(2.0e-3, 3.0));
+    // Both classes make 6 mm parcels; the l = 6 contact is the stiffer and more damped (L3): its step governs.
+    ParticleParams fines = glass();
+    fines.diameter = 1.0e-3;
+    CoarseGrainingParams l6;
+    l6.scaleFactor = 6.0;
+    ParticleParams coarse = glass();
+    coarse.diameter = 2.0e-3;
+    CoarseGrainingParams l3;
+    l3.scaleFactor = 3.0;
+    const double finesDt = demTimeStep(fines, resolveCoarseGraining(fines, l6), {}).dt;
+    const double coarseDt = demTimeStep(coarse, resolveCoarseGraining(coarse, l3), {}).dt;
+    EXPECT_LT(finesDt, coarseDt);
+    EXPECT_DOUBLE_EQ(settings.dt, finesDt);
+    // No single l: Π scaling (one gas viscosity l μ) and the restitution scalings (e_CG of one l) are refused.
+    CaseParams pi = params;
+    pi.gas = GasParams{};
+    pi.coarseGraining.propertyScaling = "pi";
+    EXPECT_THAT([&] { (void)DemSettings::fromParams(pi); },
+                ::testing::ThrowsMessage<InputError>(::testing::HasSubstr("particles.size_class.scale_factor")));
+    CaseParams lu = params;
+    lu.coarseGraining.contactScaling = "restitution";
+    lu.coarseGraining.parcelVoidage = 0.4;
+    EXPECT_THAT([&] { (void)DemSettings::fromParams(lu); },
+                ::testing::ThrowsMessage<InputError>(::testing::HasSubstr("restitution scalings")));
 }
