@@ -41,16 +41,20 @@ TEST(SettleRectBed, BedVoidageOfACubicLatticeIsOneMinusPiOverSix) {
 }
 
 namespace {
-// cases/settle_rect_bed with the overrides, run into a fresh `out` on 2 threads; its summary.json.
-io::SummaryJson runSettle(const fs::path& out, const std::vector<std::string>& overrides) {
+// A case run into a fresh `out` on 2 threads; its summary.json.
+io::SummaryJson runParams(const CaseParams& params, const fs::path& out) {
     fs::remove_all(out);
-    const CaseParams params = io::loadConfig(fs::path(CGDEM_SOURCE_DIR) / "cases/settle_rect_bed", overrides);
     io::RunOptions options;
     options.quiet = true;
     options.threads = 2;
     options.outDir = out;
     io::runCase(params, options);
     return io::SummaryJson::read(out / "summary.json");
+}
+
+// cases/settle_rect_bed with the overrides.
+io::SummaryJson runSettle(const fs::path& out, const std::vector<std::string>& overrides) {
+    return runParams(io::loadConfig(fs::path(CGDEM_SOURCE_DIR) / "cases/settle_rect_bed", overrides), out);
 }
 } // namespace
 
@@ -130,16 +134,6 @@ CaseParams classesCase(const std::string& name, const std::string& table, const 
     fs::create_directories(dir);
     std::ofstream(dir / "case.toml") << text;
     return io::loadConfig(dir, overrides);
-}
-
-io::SummaryJson runParams(const CaseParams& params, const fs::path& out) {
-    fs::remove_all(out);
-    io::RunOptions options;
-    options.quiet = true;
-    options.threads = 2;
-    options.outDir = out;
-    io::runCase(params, options);
-    return io::SummaryJson::read(out / "summary.json");
 }
 
 // The automatic DEM step of a bed of primaries d0 alone at scale factor l (the case's contact scaling).

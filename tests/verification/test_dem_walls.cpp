@@ -25,6 +25,19 @@ struct OneParcel {
         dem->insert(x, v, d0);
     }
 };
+
+// Steps a parcel sliding in +x on the floor for `duration`; the time at which the slip speed of its contact
+// point, u − ω_y r (ω_y > 0 rolls in +x), first reaches zero, interpolated within the step (−1 if never).
+double slidingEnd(OneParcel& p, double radius, double dt, double duration) {
+    double end = -1.0, previousSlip = p.dem->parcels.velocity[0].x();
+    for (long k = 0; k * dt < duration; ++k) {
+        p.dem->step(dt, k);
+        const double slip = p.dem->parcels.velocity[0].x() - p.dem->parcels.angularVelocity[0].y() * radius;
+        if (end < 0.0 && slip <= 0.0) end = (k + previousSlip / (previousSlip - slip)) * dt;
+        previousSlip = slip;
+    }
+    return end;
+}
 } // namespace
 
 TEST(DemWalls, FreeFallIsExact) {
@@ -86,15 +99,7 @@ TEST(DemWalls, SlidingToRolling) {
     OneParcel p(s, Vec3(-0.015, 0.001, r - overlap), Vec3(u0, 0, 0));
     const double dt = 2e-6;
     const double tSlip = 2.0 * u0 / (7.0 * mu * g);
-    double slipEnd = -1.0, previousSlip = u0;
-    long k = 0;
-    for (; k * dt < 1.6 * tSlip; ++k) {
-        p.dem->step(dt, k);
-        // Slip speed of the contact point: u − ω_y r (ω_y > 0 rolls in +x).
-        const double slip = p.dem->parcels.velocity[0].x() - p.dem->parcels.angularVelocity[0].y() * r;
-        if (slipEnd < 0.0 && slip <= 0.0) slipEnd = (k + previousSlip / (previousSlip - slip)) * dt;
-        previousSlip = slip;
-    }
+    const double slipEnd = slidingEnd(p, r, dt, 1.6 * tSlip);
     EXPECT_NEAR(slipEnd, tSlip, 0.005 * tSlip);
     EXPECT_NEAR(p.dem->parcels.velocity[0].x(), 5.0 * u0 / 7.0, 0.005 * 5.0 * u0 / 7.0);
     EXPECT_NEAR(p.dem->parcels.angularVelocity[0].y(), 5.0 * u0 / (7.0 * r), 0.005 * 5.0 * u0 / (7.0 * r));
@@ -199,13 +204,7 @@ TEST(DemWalls, SlidingToRollingWithTheWallFriction) {
     OneParcel p(s, Vec3(-0.015, 0.001, r - overlap), Vec3(u0, 0, 0));
     const double dt = 2e-6;
     const double tSlip = 2.0 * u0 / (7.0 * muWall * g);
-    double slipEnd = -1.0, previousSlip = u0;
-    for (long k = 0; k * dt < 1.3 * tSlip; ++k) {
-        p.dem->step(dt, k);
-        const double slip = p.dem->parcels.velocity[0].x() - p.dem->parcels.angularVelocity[0].y() * r;
-        if (slipEnd < 0.0 && slip <= 0.0) slipEnd = (k + previousSlip / (previousSlip - slip)) * dt;
-        previousSlip = slip;
-    }
+    const double slipEnd = slidingEnd(p, r, dt, 1.3 * tSlip);
     EXPECT_NEAR(slipEnd, tSlip, 0.005 * tSlip);
     EXPECT_NEAR(p.dem->parcels.velocity[0].x(), 5.0 * u0 / 7.0, 0.005 * 5.0 * u0 / 7.0);
 }
@@ -231,13 +230,7 @@ TEST(DemWalls, CoarseGrainedParcelRollsAtThePrimarySurfaceSpeed) {
             OneParcel p(s, Vec3(-0.015, 0.001, radius - overlap), Vec3(u0, 0, 0));
             const double dt = 2e-6;
             const double tSlip = 2.0 * u0 / (7.0 * mu * g);
-            double slipEnd = -1.0, previousSlip = u0;
-            for (long k = 0; k * dt < 1.3 * tSlip; ++k) {
-                p.dem->step(dt, k);
-                const double slip = p.dem->parcels.velocity[0].x() - p.dem->parcels.angularVelocity[0].y() * radius;
-                if (slipEnd < 0.0 && slip <= 0.0) slipEnd = (k + previousSlip / (previousSlip - slip)) * dt;
-                previousSlip = slip;
-            }
+            const double slipEnd = slidingEnd(p, radius, dt, 1.3 * tSlip);
             const double omega0 = 5.0 * u0 / (7.0 * r);
             std::printf("l = %g, k = %g: slip ends %.5f s (%.5f), omega %.3f rad/s = omega0 / %.4f\n", l, exponent, slipEnd,
                         tSlip, p.dem->parcels.angularVelocity[0].y(), omega0 / p.dem->parcels.angularVelocity[0].y());
