@@ -1,5 +1,7 @@
 #include "io/Config.hpp"
 
+#include "engine/dem/SizeDistribution.hpp"
+
 #include "io/ConfigSchema.hpp"
 #include "io/NearestName.hpp"
 #include "mesh/InputError.hpp"
@@ -523,20 +525,13 @@ ParticleParams readParticles(Section& section, std::vector<Section>& classSectio
         if (particles.sizeClasses.empty())
             fail(section.whereKey("size_distribution"),
                  "particles.size_distribution = \"classes\" needs [[particles.size_class]] entries (diameter, fraction)");
-        double total = 0.0, third = 0.0, second = 0.0;
-        for (const SizeClassParams& sizeClass : particles.sizeClasses) {
-            total += sizeClass.fraction;
-            // Number weights n_i of the classes: f_i, or f_i / d_i^3 for volume fractions.
-            const double number = particles.distributionBasis == "volume"
-                                      ? sizeClass.fraction / std::pow(sizeClass.diameter, 3) : sizeClass.fraction;
-            third += number * std::pow(sizeClass.diameter, 3);
-            second += number * std::pow(sizeClass.diameter, 2);
-        }
+        double total = 0.0;
+        for (const SizeClassParams& sizeClass : particles.sizeClasses) total += sizeClass.fraction;
         if (std::abs(total - 1.0) > 1e-6)
             fail(classSections.front().whereKey("fraction"),
                  fmt::format("[[particles.size_class]]: the {} fractions of the {} classes sum to {:.9g}, expected 1",
                              particles.distributionBasis, particles.sizeClasses.size(), total));
-        particles.diameter = third / second;   // the Sauter mean d32 of the table
+        particles.diameter = dem::SizeDistribution::fromParams(particles).sauterDiameter();   // the table's d32
     }
     return particles;
 }

@@ -26,6 +26,15 @@ struct OneParcel {
     }
 };
 
+// Overlap at which a parcel of primaries d0 (scale factor l, contact F = l^k F0(δ/l)) rests on the floor against
+// its weight l³ m0 g: l³⁻ᵏ m0 g = 4/3 Y* sqrt(r) (δ/l)^(3/2) with Y* of one material (Hertz).
+double restingOverlap(const DemSettings& s) {
+    const double l = s.coarseGraining.scaleFactor, k = s.coarseGraining.forceExponent;
+    const double mass0 = s.density * 4.0 / 3.0 * M_PI * r * r * r;
+    const double ystar = s.youngsModulus / (2.0 * (1.0 - s.poissonRatio * s.poissonRatio));
+    return l * std::pow(std::pow(l, 3.0 - k) * mass0 * g / (4.0 / 3.0 * ystar * std::sqrt(r)), 2.0 / 3.0);
+}
+
 // Steps a parcel sliding in +x on the floor for `duration`; the time at which the slip speed of its contact
 // point, u − ω_y r (ω_y > 0 rolls in +x), first reaches zero, interpolated within the step (−1 if never).
 double slidingEnd(OneParcel& p, double radius, double dt, double duration) {
@@ -93,9 +102,7 @@ TEST(DemWalls, SlidingToRolling) {
     DemSettings s = demtest::baseSettings("hertz_mindlin", 0.5, mu);
     s.gravity = Vec3(0, 0, -g);
     // Start at the static overlap so there is no bounce: δ from m g = 4/3 Y* sqrt(R) δ^(3/2).
-    const double mass = s.density * 4.0 / 3.0 * M_PI * r * r * r;
-    const double ystar = s.youngsModulus / (2.0 * (1.0 - s.poissonRatio * s.poissonRatio));
-    const double overlap = std::pow(mass * g / (4.0 / 3.0 * ystar * std::sqrt(r)), 2.0 / 3.0);
+    const double overlap = restingOverlap(s);
     OneParcel p(s, Vec3(-0.015, 0.001, r - overlap), Vec3(u0, 0, 0));
     const double dt = 2e-6;
     const double tSlip = 2.0 * u0 / (7.0 * mu * g);
@@ -113,9 +120,7 @@ TEST(DemWalls, RollingResistanceStoppingDistance) {
         s.gravity = Vec3(0, 0, -g);
         s.rollingFriction = muR;
         s.rollingModel = rolling;
-        const double mass = s.density * 4.0 / 3.0 * M_PI * r * r * r;
-        const double ystar = s.youngsModulus / (2.0 * (1.0 - s.poissonRatio * s.poissonRatio));
-        const double overlap = std::pow(mass * g / (4.0 / 3.0 * ystar * std::sqrt(r)), 2.0 / 3.0);
+        const double overlap = restingOverlap(s);
         const double x0 = -0.015;
         OneParcel p(s, Vec3(x0, 0.001, r - overlap), Vec3(u0, 0, 0));
         p.dem->parcels.angularVelocity[0] = Vec3(0, u0 / (r - overlap), 0);
@@ -198,9 +203,7 @@ TEST(DemWalls, SlidingToRollingWithTheWallFriction) {
     floor.restitution = 0.5;
     floor.friction = muWall;
     s.wallMaterials.push_back(floor);
-    const double mass = s.density * 4.0 / 3.0 * M_PI * r * r * r;
-    const double ystar = s.youngsModulus / (2.0 * (1.0 - s.poissonRatio * s.poissonRatio));
-    const double overlap = std::pow(mass * g / (4.0 / 3.0 * ystar * std::sqrt(r)), 2.0 / 3.0);
+    const double overlap = restingOverlap(s);
     OneParcel p(s, Vec3(-0.015, 0.001, r - overlap), Vec3(u0, 0, 0));
     const double dt = 2e-6;
     const double tSlip = 2.0 * u0 / (7.0 * muWall * g);
@@ -223,10 +226,7 @@ TEST(DemWalls, CoarseGrainedParcelRollsAtThePrimarySurfaceSpeed) {
             s.coarseGraining.forceExponent = exponent;
             const double radius = l * r;
             // Static overlap of F = l^k F0(δ / l) against the parcel weight l³ m0 g.
-            const double mass0 = s.density * 4.0 / 3.0 * M_PI * r * r * r;
-            const double ystar = s.youngsModulus / (2.0 * (1.0 - s.poissonRatio * s.poissonRatio));
-            const double overlap =
-                l * std::pow(std::pow(l, 3.0 - exponent) * mass0 * g / (4.0 / 3.0 * ystar * std::sqrt(r)), 2.0 / 3.0);
+            const double overlap = restingOverlap(s);
             OneParcel p(s, Vec3(-0.015, 0.001, radius - overlap), Vec3(u0, 0, 0));
             const double dt = 2e-6;
             const double tSlip = 2.0 * u0 / (7.0 * mu * g);
