@@ -42,16 +42,15 @@ test: build
 # its time limit), starting from the committed seeds (tests/fuzz/corpus/<target>, read only); new inputs go
 # to $(SANITIZE_BUILD)/corpus/<target>, crashes to $(SANITIZE_BUILD)/crash-* (turn each into a test in
 # tests/input).
-# gmsh 4.8 leaks the elements it had read when it fails on a .msh 2.2 file (GModel::_readMSH2), so leak
-# checking is off for the .msh target only.
+# gmsh reads in a child process (mesh/ChildProcess.hpp): its crashes and leaks on corrupt files end there,
+# and leak checking covers cgdem's own code in all three targets.
 fuzz: deps
 	$(SANITIZE_CONFIGURE)
 	cmake --build $(SANITIZE_BUILD) -j $(JOBS) --target $(addprefix fuzz_,$(FUZZ_TARGETS))
 	@for t in $(FUZZ_TARGETS); do \
 	  mkdir -p $(SANITIZE_BUILD)/corpus/$$t; \
-	  leaks=1; [ $$t = msh ] && leaks=0; \
 	  echo "fuzz_$$t: $(FUZZ_SECONDS) s"; \
-	  ASAN_OPTIONS=detect_leaks=$$leaks UBSAN_OPTIONS=print_stacktrace=1 \
+	  ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
 	    $(SANITIZE_BUILD)/tests/fuzz/fuzz_$$t $(if $(filter 0,$(FUZZ_SECONDS)),-runs=0,-max_total_time=$(FUZZ_SECONDS)) \
 	    -seed=$(FUZZ_SEED) -timeout=20 -rss_limit_mb=4096 \
 	    -artifact_prefix=$(SANITIZE_BUILD)/ -print_final_stats=1 $(SANITIZE_BUILD)/corpus/$$t tests/fuzz/corpus/$$t || exit 1; \

@@ -4,24 +4,21 @@
 #include <cctype>
 #include <cmath>
 #include <limits>
-#include <mutex>
+#include <new>
+#include <stdexcept>
 #include <unordered_map>
 #include <utility>
 
 #include <fmt/format.h>
 #include <gmsh.h>
 
+#include "mesh/ChildProcess.hpp"
 #include "mesh/InputError.hpp"
 #include "mesh/MshPrecheck.hpp"
-#include "mesh/QuietStdout.hpp"
+#include "mesh/RawMeshBytes.hpp"
 
 namespace cgdem::mesh {
 namespace {
-
-std::mutex& gmshMutex() {
-    static std::mutex mutex;
-    return mutex;
-}
 
 // gmsh element type numbers (gmsh reference manual, "MSH file format", elm-type).
 constexpr int gmshTriangle = 2;
@@ -79,10 +76,39 @@ public:
             fail(fmt::format("unsupported mesh file extension \"{}\"; expected .msh or .geo", extension));
         }
 
-        const std::lock_guard<std::mutex> lock(gmshMutex());
+        const bool isMsh = extension == ".msh";
+        const std::uint64_t budget = defaultChildMemoryBudget();
+        const ChildOutcome outcome = runInChildProcess(
+            [&] {
+                try {
+                    return encodeRawMesh(readInThisProcess(isMsh));
+                } catch (const std::bad_alloc&) {
+                    fail(fmt::format("gmsh ran out of memory {} the file (it may use {:.1f} GiB, half of this "
+                                     "machine's memory, or less under ulimit -v): a corrupt count, or a mesh too "
+                                     "large for this machine",
+                                     isMsh ? "reading" : "meshing", static_cast<double>(budget) / (1 << 30)));
+                }
+            },
+            budget);
+        switch (outcome.kind) {
+        case ChildOutcome::Kind::Value: return decodeRawMesh(outcome.payload);
+        case ChildOutcome::Kind::InputError: throw InputError(outcome.payload);
+        case ChildOutcome::Kind::Failure: throw std::runtime_error(fmt::format("{}: {}", name_, outcome.payload));
+        case ChildOutcome::Kind::Died: break;
+        }
+        if (isMsh)
+            fail(fmt::format("gmsh stopped with {} while reading the file: it is corrupt in a way cgdem's pre-check "
+                             "does not detect; re-export it from gmsh (File > Export, version 4.1)", outcome.death));
+        fail(fmt::format("gmsh stopped with {} while meshing the geometry; run `gmsh -3 {}` to see where it fails",
+                         outcome.death, name_));
+    }
+
+private:
+    // gmsh itself, in the child process of read().
+    RawMesh readInThisProcess(bool isMsh) {
         const GmshSession session;
         if (options_.threads > 0) setOption("General.NumThreads", options_.threads);
-        if (extension == ".msh") {
+        if (isMsh) {
             call("read the mesh", [&] { gmsh::open(name_); });
         } else {
             meshGeometry();
@@ -104,7 +130,6 @@ public:
         return mesh;
     }
 
-private:
     [[noreturn]] void fail(const std::string& what) const { throw InputError(fmt::format("{}: {}", name_, what)); }
 
     // gmsh 4.8 reports errors by throwing (a std::string from its message layer, or a std::exception) and
@@ -116,6 +141,8 @@ private:
             gmshCall();
         } catch (const std::string& thrown) {
             message = thrown;
+        } catch (const std::bad_alloc&) {
+            throw;   // read() names the memory budget
         } catch (const std::exception& thrown) {
             message = thrown.what();
         } catch (...) {
@@ -167,12 +194,9 @@ private:
             setOption("Mesh.Recombine3DAll", 0);
             call("remove the meshing constraints", [] { gmsh::model::mesh::removeConstraints(); });
         }
-        // gmsh 4.8's 3-D recombination prints straight to stdout past General.Terminal; keep our stdout
-        // (e.g. `cgdem mesh --json`) clean while it meshes.
-        call("mesh the geometry", [] {
-            QuietStdout quiet;
-            gmsh::model::mesh::generate(3);
-        });
+        // gmsh 4.8's 3-D recombination prints straight to stdout past General.Terminal: the child process
+        // has its stdout on /dev/null, which keeps `cgdem mesh --json` clean.
+        call("mesh the geometry", [] { gmsh::model::mesh::generate(3); });
     }
 
     static std::string elementName(int type) {

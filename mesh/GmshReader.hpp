@@ -21,9 +21,10 @@
 // the gmsh tags). Anything else — other element types, unknown node tags, non-finite coordinates, a mesh
 // without volume cells, a gmsh error — is an InputError whose message starts with the file.
 //
-// gmsh is not thread-safe: calls are serialised by a mutex, and each read runs in its own
-// gmsh::initialize / gmsh::finalize session, so a failed read (which leaves gmsh 4.8 "busy") does not
-// poison the next one.
+// gmsh runs in a child process (ChildProcess.hpp), in its own gmsh::initialize / gmsh::finalize session:
+// a crash or a runaway allocation inside gmsh on a corrupt file becomes an InputError naming the file,
+// gmsh's global state (not thread-safe, and left "busy" by a failed read in 4.8) never outlives one read,
+// and reads from several threads need no lock.
 #include <filesystem>
 #include <string>
 

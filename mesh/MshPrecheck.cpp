@@ -63,6 +63,7 @@ public:
         const std::vector<Section> sections = scanSections();
         const Section& format = require(sections, "MeshFormat");
         MshSummary summary = readFormat(format);
+        checkStrayMarkers(summary.binary);
         const bool version4 = summary.version == "4.1";
         const MinimumBytes minimum = minimumBytes(version4, summary.binary);
 
@@ -137,13 +138,20 @@ private:
         auto endMarker = [&](std::uint64_t dataBegin) {
             inMarker = false;
             while (!marker.empty() && (marker.back() == ' ' || marker.back() == '\t')) marker.pop_back();
-            if (marker.rfind("End", 0) == 0) {
-                if (open && marker.substr(3) == open->name) {
-                    open->dataEnd = markerStart;
-                    closed.push_back(*open);
-                    open.reset();
-                }
-            } else if (!open && !marker.empty()) {
+            if (open && marker == "End" + open->name) {
+                open->dataEnd = markerStart;
+                closed.push_back(*open);
+                open.reset();
+            } else if (open) {
+                strays_.push_back({marker, open->name, newlines + 1});
+            } else if (!marker.empty() && marker.rfind("End", 0) != 0) {
+                // gmsh recognises a section by the prefix of its marker ("$Nodes2" is $Nodes to it).
+                for (const char* known : {"MeshFormat", "PhysicalNames", "Entities", "PartitionedEntities", "Nodes",
+                                          "Elements", "Periodic", "GhostElements", "Parametrizations", "NodeData",
+                                          "ElementData", "ElementNodeData", "InterpolationScheme"})
+                    if (marker != known && marker.rfind(known, 0) == 0)
+                        failAt(newlines + 1, fmt::format("section marker ${} is not ${}, but gmsh would read it as that",
+                                                         marker.substr(0, 40), known));
                 open = Section{marker, dataBegin, 0, newlines + 2};
             }
         };
@@ -179,6 +187,21 @@ private:
                              open->name));
         in_.clear();
         return closed;
+    }
+
+    // gmsh does not pair a section with its $End marker: it takes the next line that starts with '$' and
+    // matches a section name, wherever it is (a "$Elements" line inside $MeshFormat made it read elements
+    // from there and allocate 13 GB: found by tests/fuzz/fuzz_msh). Such a line can only be data where the
+    // data is binary: the nodes, elements and entities of a binary file.
+    void checkStrayMarkers(bool binary) const {
+        for (const StrayMarker& stray : strays_) {
+            const bool binaryData = binary && (stray.section == "Nodes" || stray.section == "Elements" ||
+                                               stray.section == "Entities" || stray.section == "PartitionedEntities");
+            if (!binaryData)
+                failAt(stray.line, fmt::format("line \"${}\" inside the ${} section, before its $End{}: a section "
+                                               "marker where data is expected (a corrupt or cut file)",
+                                               printable(stray.marker.substr(0, 40)), stray.section, stray.section));
+        }
     }
 
     const Section& require(const std::vector<Section>& sections, const std::string& name) const {
@@ -261,9 +284,15 @@ private:
             const auto [next, error] = std::from_chars(cursor, end, values[i]);
             if (error != std::errc{})
                 fail(fmt::format("${} header \"{}\" is malformed; expected {} non-negative integer count{}",
-                                 section.name, line.substr(0, 80), count, count > 1 ? "s" : ""));
+                                 section.name, printable(line.substr(0, 80)), count, count > 1 ? "s" : ""));
             cursor = next;
         }
+        // gmsh reads a header with fgets into a 256-byte buffer and then takes binary data from where that
+        // stopped: anything after the counts would shift its reading from the offsets checked here.
+        while (cursor < end && (*cursor == ' ' || *cursor == '\t' || *cursor == '\r')) ++cursor;
+        if (cursor != end || line.size() > 200)
+            fail(fmt::format("${} header \"{}\" has more than its {} count{} on the line", section.name,
+                             printable(line.substr(0, 80)), count, count > 1 ? "s" : ""));
         return values;
     }
 
@@ -333,9 +362,9 @@ private:
 
     // Nodes per element for the gmsh element types (reference manual, "MSH file format version 2",
     // elm-type); 0 for a type this table does not know (gmsh then judges the line).
+    static constexpr int elementNodeCounts[] = {0, 2, 3, 4, 4, 8, 6, 5, 3, 6, 9, 10, 27, 18, 14, 1, 8, 20, 15, 13};
     static int nodesOfType(int type) {
-        static const int counts[] = {0, 2, 3, 4, 4, 8, 6, 5, 3, 6, 9, 10, 27, 18, 14, 1, 8, 20, 15, 13};
-        return type >= 1 && type < static_cast<int>(std::size(counts)) ? counts[type] : 0;
+        return type >= 1 && type < static_cast<int>(std::size(elementNodeCounts)) ? elementNodeCounts[type] : 0;
     }
 
     // gmsh 2.2 ASCII reading stops at the first inconsistency with "Error loading" or "Wrong node index N",
@@ -473,7 +502,7 @@ private:
                 at += 20;
                 if (count > elementTotal - seen) tooMany(elements, block, count, seen, elementTotal);
                 const int perElement = nodesOfType(type);
-                if (perElement == 0) return;   // a type this check does not know: gmsh judges the rest
+                if (perElement == 0) unknownType(type, block);
                 const std::uint64_t bytes = count * 8 * (1 + static_cast<std::uint64_t>(perElement));
                 if (bytes > elements.dataEnd - at)
                     fail(fmt::format("binary $Elements block {} of {} elements of gmsh type {} needs {} bytes, but only {} "
@@ -495,11 +524,19 @@ private:
             return;
         }
         // ASCII: a block header line "dim tag parametric count" (nodes) or "dim tag type count" (elements),
-        // then its lines; only the headers are parsed here.
+        // then its lines: the node tags one per line and their coordinates, or one "tag nodes..." line per
+        // element. The elements must name defined nodes, as many as their type has: gmsh 4.8 keeps a null
+        // node for an undefined tag and crashed on it in getElements (found by tests/fuzz/fuzz_msh).
         std::string text;
+        std::vector<std::uint64_t> tags;   // grows with the lines present, which checkCount bounded
         for (const Section* section : {&nodes, &elements}) {
             const bool isNodes = section == &nodes;
             const std::uint64_t blocks = isNodes ? nodeBlocks : elementBlocks, total = isNodes ? nodeTotal : elementTotal;
+            if (!isNodes) {
+                std::sort(tags.begin(), tags.end());
+                if (const auto twice = std::adjacent_find(tags.begin(), tags.end()); twice != tags.end())
+                    fail(fmt::format("$Nodes defines node {} twice", *twice));
+            }
             Lines lines(*this, *section);
             lines.next(text);   // the section header, read by readCounts
             std::uint64_t seen = 0;
@@ -511,18 +548,42 @@ private:
                 std::uint64_t count = 0;
                 if (f.size() != 4 || !parse(f[0], dim) || !parse(f[2], flag) || !parse(f[3], count))
                     failAt(lines.line(), fmt::format("${} block header \"{}\" is malformed; expected four integers",
-                                                     section->name, text.substr(0, 80)));
+                                                     section->name, printable(text.substr(0, 80))));
                 if (count > total - seen) tooMany(*section, block, count, seen, total);
-                const std::uint64_t skip = isNodes ? 2 * count : count;   // node tags, then coordinates
-                for (std::uint64_t k = 0; k < skip; ++k)
+                const int perElement = isNodes ? 0 : nodesOfType(flag);
+                if (!isNodes && perElement == 0)
+                    failAt(lines.line(), fmt::format("$Elements block {} has gmsh element type {}; cgdem reads the types "
+                                                     "1 to {}", block + 1, flag, std::size(elementNodeCounts) - 1));
+                const std::uint64_t entries = isNodes ? 2 * count : count;   // node tags, then coordinates
+                for (std::uint64_t k = 0; k < entries; ++k) {
                     if (!lines.next(text))
                         failAt(lines.line() + 1, fmt::format("${} ends inside block {} ({} entries declared)",
                                                              section->name, block + 1, count));
+                    if (isNodes && k >= count) continue;   // a coordinate line
+                    const auto entry = fields(text);
+                    std::uint64_t tag = 0;
+                    if (isNodes) {
+                        if (entry.size() != 1 || !parse(entry[0], tag))
+                            failAt(lines.line(), fmt::format("node tag line \"{}\" of $Nodes block {} is malformed; "
+                                                             "expected one tag", printable(text.substr(0, 80)), block + 1));
+                        tags.push_back(tag);
+                        continue;
+                    }
+                    if (entry.size() != 1 + static_cast<std::size_t>(perElement) || !parse(entry[0], tag))
+                        failAt(lines.line(), fmt::format("element line \"{}\" of $Elements block {} is malformed; expected "
+                                                         "a tag and the {} nodes of gmsh type {}",
+                                                         printable(text.substr(0, 80)), block + 1, perElement, flag));
+                    for (std::size_t n = 1; n < entry.size(); ++n) {
+                        std::uint64_t node = 0;
+                        if (!parse(entry[n], node) || !std::binary_search(tags.begin(), tags.end(), node))
+                            failAt(lines.line(), fmt::format("element {} references node {}, which $Nodes does not define",
+                                                             tag, printable(std::string(entry[n].substr(0, 40)))));
+                    }
+                }
                 seen += count;
             }
         }
     }
-
 
     // $Entities of a 4.1 file (reference manual, "MSH file format"): points "tag x y z nPhysical
     // physicals..."; curves, surfaces and volumes "tag 6 box coordinates nPhysical physicals... nBounding
@@ -615,7 +676,7 @@ private:
             const std::int32_t type = int32At(at), count = int32At(at + 4), tagCount = int32At(at + 8);
             at += 12;
             const int perElement = nodesOfType(type);
-            if (perElement == 0) return;   // a type this check does not know: gmsh judges the rest
+            if (perElement == 0) unknownType(type, seen);
             if (count <= 0 || tagCount < 0 || static_cast<std::uint64_t>(count) > declared - seen)
                 fail(fmt::format("binary $Elements block of {} elements of gmsh type {} with {} tags each does not fit the "
                                  "{} elements declared ({} already read)", count, type, tagCount, declared, seen));
@@ -635,10 +696,30 @@ private:
         }
     }
 
+    // A binary element block's type fixes its byte length: one this table does not know cannot be stepped
+    // over, and gmsh 4.8 allocated for the corrupt sizes behind it (found by tests/fuzz/fuzz_msh).
+    [[noreturn]] void unknownType(int type, std::uint64_t where) const {
+        fail(fmt::format("binary $Elements block at entry {} has gmsh element type {}; cgdem reads the types 1 to {} "
+                         "(linear and quadratic points, lines, surfaces and volumes)",
+                         where + 1, type, std::size(elementNodeCounts) - 1));
+    }
+
+    // Text from a corrupt header, with bytes outside printable ASCII shown as '?'.
+    static std::string printable(std::string text) {
+        for (char& ch : text)
+            if (static_cast<unsigned char>(ch) < 0x20 || static_cast<unsigned char>(ch) > 0x7e) ch = '?';
+        return text;
+    }
+
     [[noreturn]] void failAt(std::uint64_t line, const std::string& what) const {
         throw InputError(fmt::format("{}:{}: {}", name_, line, what));
     }
 
+    struct StrayMarker {
+        std::string marker, section;
+        std::uint64_t line;
+    };
+    std::vector<StrayMarker> strays_;   // '$' lines inside a section that are not its end
     std::filesystem::path file_;
     std::string name_;
     std::ifstream in_;

@@ -1,6 +1,7 @@
-// libFuzzer target: the .msh path of a case (MshPrecheck, then gmsh through GmshReader, then MeshBuilder)
-// on arbitrary bytes as mesh.msh. MshPrecheck exists to refuse what gmsh would misread or allocate for;
-// a crash inside gmsh on an input that passed it is a gap in the pre-check.
+// libFuzzer target: the .msh path of a case (MshPrecheck, then gmsh in its child process through
+// GmshReader, then MeshBuilder) on arbitrary bytes as mesh.msh. Whatever gmsh does in the child, this
+// process must get an InputError or a mesh with volume; a crash here is cgdem's own. A message of the form
+// "gmsh stopped with ..." is a gap in the pre-check worth closing (it names no entity).
 #include "FuzzSupport.hpp"
 #include "io/CaseMesh.hpp"
 #include "mesh/InputError.hpp"

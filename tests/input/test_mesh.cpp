@@ -167,7 +167,19 @@ std::vector<BadMesh> badMeshes() {
          {"mesh.msh:22: element 5 references node 9, which $Nodes does not define"}},
         {"undefined_node_in_face", replaced(t, "4 2 2 1 1 2 3 4", "4 2 2 1 1 2 3 8"),
          {"mesh.msh:21: element 4 references node 8, which $Nodes does not define"}},
-        {"undefined_node_v41", replaced(kTet41, "5 1 2 3 4", "5 1 2 3 7"), {"node 7"}},
+        {"undefined_node_v41", replaced(kTet41, "5 1 2 3 4", "5 1 2 3 7"),
+         {"mesh.msh:33: element 5 references node 7, which $Nodes does not define"}},
+        {"short_element_v41", replaced(kTet41, "5 1 2 3 4", "5 1 2 3"),
+         {"mesh.msh:33: element line \"5 1 2 3\" of $Elements block 2 is malformed; expected a tag and the 4 nodes of "
+          "gmsh type 4"}},
+        {"unknown_type_v41", replaced(kTet41, "3 1 4 1\n", "3 1 99 1\n"), {"$Elements block 2 has gmsh element type 99"}},
+        // Section markers gmsh would read where cgdem's scan sees data or another section.
+        {"marker_inside_section", replaced(t, "3 0 1 0\n", "3 0 1 0\n$Elements\n"),
+         {"mesh.msh:14: line \"$Elements\" inside the $Nodes section, before its $EndNodes"}},
+        {"marker_with_suffix", replaced(t, "$Nodes\n", "$Nodes2\n"),
+         {"section marker $Nodes2 is not $Nodes, but gmsh would read it as that"}},
+        {"header_with_trailing_bytes", replaced(t, "$Nodes\n4\n", "$Nodes\n4 x\n"),
+         {"$Nodes header \"4 x\" has more than its 1 count on the line"}},
         // Absurd counts: refused before anything is allocated for them.
         {"node_count_beyond_section", replaced(t, "$Nodes\n4\n", "$Nodes\n5\n"),
          {"$Nodes declares 5 nodes, but the section holds only 34 bytes (at least 8 per entry): the file is truncated or corrupt"}},
@@ -265,6 +277,20 @@ TEST(FuzzFindings, RefusedBeforeGmshAllocatesForThem) {
                            {.seconds = 30, .virtualMemoryKiB = 2L << 20}),
                   {"error: " + segv.string() + ": element 74 references node 2147483715, which $Nodes does not define"},
                   "fuzz_v41_binary_undefined_node_segv");
+    // A binary 2.2 mesh with a "$Elements" line inside a broken $MeshFormat: gmsh 4.8 read elements from there
+    // and asked for 13 GB.
+    const fs::path stray = data / "fuzz_v22_binary_bad_alloc.msh";
+    expectRefused(runCgdem("mesh " + shellQuote(stray.string()) + " --out " + shellQuote((kTmp / "fuzz_out").string()),
+                           {.seconds = 30, .virtualMemoryKiB = 2L << 20}),
+                  {"error: " + stray.string() + ":8: line \"$EndPhysicalNNodes$Nodes\" inside the $MeshFormat section"},
+                  "fuzz_v22_binary_bad_alloc");
+    // A binary 2.2 element block of gmsh type 60, whose length the pre-check could not know: gmsh 4.8 crashed
+    // (SIGSEGV in GModel::_readMSH2).
+    const fs::path unknown = data / "fuzz_v22_binary_unknown_type.msh";
+    expectRefused(runCgdem("mesh " + shellQuote(unknown.string()) + " --out " + shellQuote((kTmp / "fuzz_out").string()),
+                           {.seconds = 30, .virtualMemoryKiB = 2L << 20}),
+                  {"error: " + unknown.string() + ": binary $Elements block at entry 17 has gmsh element type 60"},
+                  "fuzz_v22_binary_unknown_type");
 }
 
 TEST(BadMeshFile, MissingFileOrFolderNamedAsMesh) {

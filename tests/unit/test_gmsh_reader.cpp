@@ -410,10 +410,11 @@ TEST(GmshReader, RefusesTruncatedBinaryAndVersion4Errors) {
     ASSERT_GT(bytes.size(), 1000u);
     expectRefused(writeFile("half_binary.msh", bytes.substr(0, bytes.size() / 2)), "truncated file");
 
-    // Version 4.1 ASCII with an element that names an undefined node.
+    // Version 4.1 ASCII with an element that names an undefined node: the pre-check names the line (gmsh
+    // 4.8 says "Unknown node 7 in element 1" without one).
     expectRefused(writeFile("undefined_node_v41.msh", "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n"
                                                       "$Nodes\n1 4 1 4\n3 1 0 4\n1\n2\n3\n4\n0 0 0\n1 0 0\n0 1 0\n"
                                                       "0 0 1\n$EndNodes\n$Elements\n1 1 1 1\n3 1 4 1\n1 1 2 3 7\n"
                                                       "$EndElements\n"),
-                  "Unknown node 7 in element 1");
+                  "undefined_node_v41.msh:19: element 1 references node 7, which $Nodes does not define");
 }
