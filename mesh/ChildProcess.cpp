@@ -1,18 +1,33 @@
 #include "mesh/ChildProcess.hpp"
 
 #include <fcntl.h>
+#include <sys/prctl.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
+#include <csignal>
 #include <cstring>
 #include <fstream>
+#include <mutex>
 #include <stdexcept>
 
 #include <fmt/format.h>
 
 #include "mesh/InputError.hpp"
+
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer) || __has_feature(undefined_behavior_sanitizer)
+#define CGDEM_SANITIZER_RUNTIME 1
+#endif
+#endif
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#define CGDEM_SANITIZER_RUNTIME 1
+#endif
+#ifdef CGDEM_SANITIZER_RUNTIME
+#include <sanitizer/common_interface_defs.h>
+#endif
 
 namespace cgdem::mesh {
 namespace {
@@ -41,7 +56,18 @@ std::uint64_t currentAddressSpace() {
     return pages * static_cast<std::uint64_t>(::sysconf(_SC_PAGESIZE));
 }
 
-[[noreturn]] void runChild(int fd, const std::function<std::string()>& task, std::uint64_t memoryBudgetBytes) {
+// noexcept: an exception that escaped (a message copy failing under the memory limit) would unwind into
+// the parent's code in the child; it terminates the child instead, which the parent reports.
+[[noreturn]] void runChild(int fd, const std::function<std::string()>& task, std::uint64_t memoryBudgetBytes,
+                           pid_t parent) noexcept {
+    // A child whose parent is gone (killed by a batch scheduler) stops instead of meshing on as an orphan.
+    ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (::getppid() != parent) ::_exit(5);
+#ifdef CGDEM_SANITIZER_RUNTIME
+    // A fuzzer's death callback writes the input as a crash of its own process; a crash here is the child's,
+    // which the parent turns into an InputError.
+    __sanitizer_set_death_callback(nullptr);
+#endif
     if (const int devNull = ::open("/dev/null", O_WRONLY); devNull >= 0) {
         ::dup2(devNull, STDOUT_FILENO);
         ::close(devNull);
@@ -96,10 +122,16 @@ std::uint64_t defaultChildMemoryBudget() {
 }
 
 ChildOutcome runInChildProcess(const std::function<std::string()>& task, std::uint64_t memoryBudgetBytes) {
+    // One child at a time: a fork on another thread between pipe2 and closing the write end would hand
+    // that end to the other child (close-on-exec does not act without an exec), and this parent would
+    // wait for EOF until that child ended too.
+    static std::mutex forking;
+    const std::lock_guard<std::mutex> lock(forking);
     int fds[2];
     if (::pipe2(fds, O_CLOEXEC) != 0)
         throw std::runtime_error(fmt::format("cannot create a pipe for a child process: {}", std::strerror(errno)));
     std::fflush(nullptr);   // nothing buffered in the parent is written twice by the child
+    const pid_t parent = ::getpid();
     const pid_t child = ::fork();
     if (child < 0) {
         const int error = errno;
@@ -109,21 +141,31 @@ ChildOutcome runInChildProcess(const std::function<std::string()>& task, std::ui
     }
     if (child == 0) {
         ::close(fds[0]);
-        runChild(fds[1], task, memoryBudgetBytes);
+        runChild(fds[1], task, memoryBudgetBytes, parent);
     }
     ::close(fds[1]);
+    int status = 0;
+    auto reap = [&] {
+        while (::waitpid(child, &status, 0) < 0 && errno == EINTR) {
+        }
+    };
     std::string answer;
-    char buffer[1 << 16];
-    for (;;) {
-        const ssize_t got = ::read(fds[0], buffer, sizeof(buffer));
-        if (got < 0 && errno == EINTR) continue;
-        if (got <= 0) break;
-        answer.append(buffer, static_cast<std::size_t>(got));
+    try {
+        char buffer[1 << 16];
+        for (;;) {
+            const ssize_t got = ::read(fds[0], buffer, sizeof(buffer));
+            if (got < 0 && errno == EINTR) continue;
+            if (got <= 0) break;
+            answer.append(buffer, static_cast<std::size_t>(got));
+        }
+    } catch (...) {   // no memory for the answer: the child is stopped and reaped, not left blocked in write
+        ::close(fds[0]);
+        ::kill(child, SIGKILL);
+        reap();
+        throw;
     }
     ::close(fds[0]);
-    int status = 0;
-    while (::waitpid(child, &status, 0) < 0 && errno == EINTR) {
-    }
+    reap();
 
     ChildOutcome outcome;
     std::uint64_t length = 0;

@@ -8,7 +8,8 @@
 //
 // The child runs only the task (one thread, no logging, stdout on /dev/null: gmsh and METIS print past
 // their verbosity options), under an address-space limit of its current size plus memoryBudgetBytes,
-// and leaves with _exit so that no parent state (atexit handlers, buffered streams) runs twice.
+// and leaves with _exit so that no parent state (atexit handlers, buffered streams) runs twice. It is
+// killed if the parent dies. Calls from several threads take turns (one child at a time).
 #include <cstdint>
 #include <functional>
 #include <string>

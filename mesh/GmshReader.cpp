@@ -96,6 +96,10 @@ public:
         case ChildOutcome::Kind::Failure: throw std::runtime_error(fmt::format("{}: {}", name_, outcome.payload));
         case ChildOutcome::Kind::Died: break;
         }
+        if (outcome.death.rfind("signal 9 ", 0) == 0)
+            fail(fmt::format("gmsh was killed ({}, most likely by the system's out-of-memory killer) while {} the "
+                             "file: a corrupt count, or a mesh too large for this machine",
+                             outcome.death, isMsh ? "reading" : "meshing"));
         if (isMsh)
             fail(fmt::format("gmsh stopped with {} while reading the file: it is corrupt in a way cgdem's pre-check "
                              "does not detect; re-export it from gmsh (File > Export, version 4.1)", outcome.death));

@@ -23,8 +23,8 @@
 //
 // gmsh runs in a child process (ChildProcess.hpp), in its own gmsh::initialize / gmsh::finalize session:
 // a crash or a runaway allocation inside gmsh on a corrupt file becomes an InputError naming the file,
-// gmsh's global state (not thread-safe, and left "busy" by a failed read in 4.8) never outlives one read,
-// and reads from several threads need no lock.
+// and gmsh's global state (not thread-safe, and left "busy" by a failed read in 4.8) never outlives one
+// read.
 #include <filesystem>
 #include <string>
 

@@ -63,6 +63,14 @@ public:
         const std::vector<Section> sections = scanSections();
         const Section& format = require(sections, "MeshFormat");
         MshSummary summary = readFormat(format);
+        // Sections gmsh parses (and sizes from their own counts) but a cgdem case never needs: refused before
+        // their data is judged.
+        for (const Section& section : sections)
+            for (const char* unchecked : {"PartitionedEntities", "Periodic", "GhostElements", "Parametrizations",
+                                          "NodeData", "ElementData", "ElementNodeData", "InterpolationScheme"})
+                if (section.name == unchecked)
+                    fail(fmt::format("${} section: cgdem reads unpartitioned meshes without periodic links or data "
+                                     "(expected $MeshFormat, $PhysicalNames, $Entities, $Nodes, $Elements)", section.name));
         checkStrayMarkers(summary.binary);
         const bool version4 = summary.version == "4.1";
         const MinimumBytes minimum = minimumBytes(version4, summary.binary);
@@ -96,12 +104,6 @@ public:
         if (!version4 && summary.binary) checkBinary22(nodes, elements);
         for (const Section& section : sections) {
             if (section.name == "Entities" && version4) checkEntities41(section, summary.binary);
-            // Sections gmsh parses (and sizes from their own counts) but a cgdem case never needs.
-            for (const char* unchecked : {"PartitionedEntities", "Periodic", "GhostElements", "Parametrizations",
-                                          "NodeData", "ElementData", "ElementNodeData", "InterpolationScheme"})
-                if (section.name == unchecked)
-                    fail(fmt::format("${} section: cgdem reads unpartitioned meshes without periodic links or data "
-                                     "(expected $MeshFormat, $PhysicalNames, $Entities, $Nodes, $Elements)", section.name));
         }
         if (version4) checkBlocks41(nodes, elements, summary.binary);   // after $Entities, as in the file
         return summary;
@@ -502,7 +504,7 @@ private:
                 at += 20;
                 if (count > elementTotal - seen) tooMany(elements, block, count, seen, elementTotal);
                 const int perElement = nodesOfType(type);
-                if (perElement == 0) unknownType(type, block);
+                if (perElement == 0) unknownType(type, fmt::format("block {}", block + 1));
                 const std::uint64_t bytes = count * 8 * (1 + static_cast<std::uint64_t>(perElement));
                 if (bytes > elements.dataEnd - at)
                     fail(fmt::format("binary $Elements block {} of {} elements of gmsh type {} needs {} bytes, but only {} "
@@ -552,8 +554,10 @@ private:
                 if (count > total - seen) tooMany(*section, block, count, seen, total);
                 const int perElement = isNodes ? 0 : nodesOfType(flag);
                 if (!isNodes && perElement == 0)
-                    failAt(lines.line(), fmt::format("$Elements block {} has gmsh element type {}; cgdem reads the types "
-                                                     "1 to {}", block + 1, flag, std::size(elementNodeCounts) - 1));
+                    failAt(lines.line(), fmt::format("$Elements block {} has gmsh element type {}, whose node count the "
+                                                     "pre-check does not know (it knows types 1 to {}; cgdem's cells are "
+                                                     "the linear types 4 to 7 and its faces 2 and 3)",
+                                                     block + 1, flag, std::size(elementNodeCounts) - 1));
                 const std::uint64_t entries = isNodes ? 2 * count : count;   // node tags, then coordinates
                 for (std::uint64_t k = 0; k < entries; ++k) {
                     if (!lines.next(text))
@@ -676,7 +680,7 @@ private:
             const std::int32_t type = int32At(at), count = int32At(at + 4), tagCount = int32At(at + 8);
             at += 12;
             const int perElement = nodesOfType(type);
-            if (perElement == 0) unknownType(type, seen);
+            if (perElement == 0) unknownType(type, fmt::format("block after element {}", seen));
             if (count <= 0 || tagCount < 0 || static_cast<std::uint64_t>(count) > declared - seen)
                 fail(fmt::format("binary $Elements block of {} elements of gmsh type {} with {} tags each does not fit the "
                                  "{} elements declared ({} already read)", count, type, tagCount, declared, seen));
@@ -698,10 +702,10 @@ private:
 
     // A binary element block's type fixes its byte length: one this table does not know cannot be stepped
     // over, and gmsh 4.8 allocated for the corrupt sizes behind it (found by tests/fuzz/fuzz_msh).
-    [[noreturn]] void unknownType(int type, std::uint64_t where) const {
-        fail(fmt::format("binary $Elements block at entry {} has gmsh element type {}; cgdem reads the types 1 to {} "
-                         "(linear and quadratic points, lines, surfaces and volumes)",
-                         where + 1, type, std::size(elementNodeCounts) - 1));
+    [[noreturn]] void unknownType(int type, const std::string& where) const {
+        fail(fmt::format("binary $Elements {} has gmsh element type {}, whose size the pre-check does not know (it "
+                         "knows types 1 to {}; cgdem's cells are the linear types 4 to 7 and its faces 2 and 3)",
+                         where, type, std::size(elementNodeCounts) - 1));
     }
 
     // Text from a corrupt header, with bytes outside printable ASCII shown as '?'.

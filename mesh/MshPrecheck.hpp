@@ -10,7 +10,13 @@
 //   - no $Nodes or no $Elements section;
 //   - counts in the $Nodes, $Elements, $Entities or $PhysicalNames headers that cannot fit in the bytes
 //     the section occupies (each node or element needs a minimum number of bytes in either encoding),
-//     or that exceed the 31-bit index range of the solver.
+//     or that exceed the 31-bit index range of the solver, or a header line with more than its counts;
+//   - what gmsh would read differently from this scan: a '$' line inside a text section (gmsh takes the
+//     next matching marker wherever it is), a marker that only starts with a section name ("$Nodes2");
+//   - entity blocks and elements that do not add up, elements naming undefined nodes or of a type whose
+//     size is unknown (binary blocks cannot be stepped over then), duplicate node tags;
+//   - sections a cgdem mesh never needs (partitions, periodic links, data).
+// gmsh then reads the file in a child process (GmshReader.hpp), so what this scan misses ends there.
 #include <cstdint>
 #include <filesystem>
 #include <string>

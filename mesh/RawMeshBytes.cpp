@@ -21,7 +21,7 @@ public:
     void vector(const std::vector<T>& items) {
         static_assert(std::is_trivially_copyable_v<T>);
         value<std::uint64_t>(items.size());
-        bytes_.append(reinterpret_cast<const char*>(items.data()), items.size() * sizeof(T));
+        if (!items.empty()) bytes_.append(reinterpret_cast<const char*>(items.data()), items.size() * sizeof(T));
     }
     void string(const std::string& text) {
         value<std::uint64_t>(text.size());
@@ -47,7 +47,7 @@ public:
         const auto count = value<std::uint64_t>();
         if (count > (bytes_.size() - at_) / sizeof(T)) fail();
         std::vector<T> items(static_cast<std::size_t>(count));
-        std::memcpy(items.data(), take(items.size() * sizeof(T)), items.size() * sizeof(T));
+        if (count > 0) std::memcpy(items.data(), take(items.size() * sizeof(T)), items.size() * sizeof(T));
         return items;
     }
     std::string string() {

@@ -289,7 +289,7 @@ TEST(FuzzFindings, RefusedBeforeGmshAllocatesForThem) {
     const fs::path unknown = data / "fuzz_v22_binary_unknown_type.msh";
     expectRefused(runCgdem("mesh " + shellQuote(unknown.string()) + " --out " + shellQuote((kTmp / "fuzz_out").string()),
                            {.seconds = 30, .virtualMemoryKiB = 2L << 20}),
-                  {"error: " + unknown.string() + ": binary $Elements block at entry 17 has gmsh element type 60"},
+                  {"error: " + unknown.string() + ": binary $Elements block after element 16 has gmsh element type 60"},
                   "fuzz_v22_binary_unknown_type");
 }
 
