@@ -1,6 +1,6 @@
 // Timed run (not Google Benchmark: one cold read per process is the quantity): read a ~1 M-cell
-// tetrahedral .msh through the gmsh API, build the finite-volume addressing and geometry, and print
-// seconds per phase and peak memory. Run once per thread count, each in its own process, so the peak
+// tetrahedral .msh through the gmsh API (in the reader's child process), build the finite-volume
+// addressing and geometry, and print seconds per phase and peak memory (the solver's, and gmsh's child). Run once per thread count, each in its own process, so the peak
 // resident size belongs to that run:
 //   build/bench/bench_mesh_read --threads 1   and   --threads 2
 // The .msh is generated once from cases/rect_bed/rect_bed.geo (tetrahedra, --size, default 4.1 mm ≈ 1 M
@@ -19,11 +19,12 @@
 #include "mesh/GmshReader.hpp"
 #include "mesh/MeshBuilder.hpp"
 #include "mesh/MeshQuality.hpp"
+#include "mesh/MshPrecheck.hpp"
 
 namespace {
-double peakMegabytes() {
+double peakMegabytes(int who = RUSAGE_SELF) {
     rusage usage{};
-    getrusage(RUSAGE_SELF, &usage);
+    getrusage(who, &usage);
     return usage.ru_maxrss / 1024.0;
 }
 double secondsSince(std::chrono::steady_clock::time_point t) {
@@ -61,7 +62,10 @@ int main(int argc, char** argv) {
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
     const double baseline = peakMegabytes();
     auto t0 = std::chrono::steady_clock::now();
-    const cgdem::mesh::RawMesh raw = cgdem::mesh::readGmsh(msh);
+    cgdem::mesh::precheckMsh(msh);
+    const double precheckSeconds = secondsSince(t0);
+    t0 = std::chrono::steady_clock::now();
+    const cgdem::mesh::RawMesh raw = cgdem::mesh::readGmsh(msh);   // the pre-check again, then gmsh in a child
     const double readSeconds = secondsSince(t0);
     t0 = std::chrono::steady_clock::now();
     const cgdem::mesh::Mesh mesh = cgdem::mesh::buildMesh(raw);
@@ -70,8 +74,10 @@ int main(int argc, char** argv) {
     const cgdem::mesh::MeshQuality quality = cgdem::mesh::computeQuality(mesh);
     const double qualitySeconds = secondsSince(t0);
     std::printf("threads %d: %d cells, %d faces\n", threads, mesh.nCells(), mesh.nFaces());
-    std::printf("  read (gmsh API) %.2f s, addressing + geometry %.2f s, quality %.2f s, total %.2f s\n", readSeconds,
+    std::printf("  read (pre-check + gmsh API in a child process) %.2f s, of which pre-check %.2f s; addressing + "
+                "geometry %.2f s, quality %.2f s, total %.2f s\n", readSeconds, precheckSeconds,
                 buildSeconds, qualitySeconds, readSeconds + buildSeconds + qualitySeconds);
+    std::printf("  gmsh child process peak resident %.0f MB\n", peakMegabytes(RUSAGE_CHILDREN));
     std::printf("  Mesh arrays %.0f B per cell; peak resident %.0f MB (%.0f B per cell above the %.0f MB baseline)\n",
                 double(mesh.memoryBytes()) / mesh.nCells(), peakMegabytes(),
                 (peakMegabytes() - baseline) * 1048576.0 / mesh.nCells(), baseline);
