@@ -38,8 +38,8 @@ test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS) --timeout 900
 
 # libFuzzer + ASan/UBSan on the config reader, the .msh path and the checkpoint reader: FUZZ_SECONDS per
-# target (0: replay the corpus once) from the random seed FUZZ_SEED (fixed, so a run is repeatable up to
-# its time limit), starting from the committed seeds (tests/fuzz/corpus/<target>, read only); new inputs go
+# target (0: replay the corpus once) from the random seed FUZZ_SEED (fixed, yet the inputs a timed run reaches
+# differ from machine to machine: a finding in CI need not recur locally with the same seed), starting from the committed seeds (tests/fuzz/corpus/<target>, read only); new inputs go
 # to $(SANITIZE_BUILD)/corpus/<target>, crashes to $(SANITIZE_BUILD)/crash-* (turn each into a test in
 # tests/input).
 # gmsh reads in a child process (mesh/ChildProcess.hpp): its crashes and leaks on corrupt files end there,
