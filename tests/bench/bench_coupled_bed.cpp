@@ -143,6 +143,10 @@ void runScene(const SceneSpec& spec, long settle, long steps, int threadsMin, in
         std::printf("  concurrent DEM/gas branches save %.1f %% of the sequential step time\n",
                     100 * (1.0 - concurrent.seconds / concurrent.steps / (sequential.seconds / sequential.steps)));
     }
+    // Since the start of the run: what the pressure solve costs in iterations (the gas step's main work).
+    const auto& values = sim->state().summaryValues;
+    if (const auto found = values.find("gas.pressure_iterations_per_step"); found != values.end())
+        std::printf("pressure CG iterations per gas step (all correctors): %.1f\n", found->second());
 }
 
 } // namespace
