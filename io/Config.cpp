@@ -478,6 +478,7 @@ GasParams readGas(Section& section) {
     gas.velocityRelaxation = section.take<double>("velocity_relaxation");
     gas.pressureRelaxation = section.take<double>("pressure_relaxation");
     gas.pressureTolerance = section.take<double>("pressure_tolerance");
+    gas.pressurePreconditioner = section.take<std::string>("pressure_preconditioner");
     section.expectAllTaken();
     return gas;
 }
@@ -747,7 +748,7 @@ Values gasValues(const GasParams& gas) {
             {"outer_correctors", static_cast<long long>(gas.outerCorrectors)},
             {"non_orthogonal_correctors", static_cast<long long>(gas.nonOrthogonalCorrectors)},
             {"velocity_relaxation", gas.velocityRelaxation}, {"pressure_relaxation", gas.pressureRelaxation},
-            {"pressure_tolerance", gas.pressureTolerance}};
+            {"pressure_tolerance", gas.pressureTolerance}, {"pressure_preconditioner", gas.pressurePreconditioner}};
 }
 
 Values particleValues(const ParticleParams& particles) {

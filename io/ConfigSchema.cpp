@@ -169,7 +169,10 @@ std::vector<SectionSchema> buildSchema() {
          key("pressure_relaxation", VT::Float, 1.0, range(above(0.0), atMost(1.0)), "",
              "Under-relaxation of the pressure between outer iterations (1 = none)."),
          key("pressure_tolerance", VT::Float, 1e-10, range(above(0.0), below(1.0)), "",
-             "Relative residual at which the pressure solve stops.")},
+             "Relative residual at which the pressure solve stops."),
+         key("pressure_preconditioner", VT::String, std::string("auto"),
+             oneOf({"auto", "jacobi", "incomplete_cholesky", "two_level"}), "",
+             "Preconditioner of the pressure conjugate gradients: diagonal, block incomplete Cholesky, or the two-level aggregation cycle on METIS clusters; auto = two_level from 100 000 cells, incomplete_cholesky below.")},
         std::nullopt});
 
     const auto lsd = when("contact", {"linear_spring_dashpot"});

@@ -34,6 +34,11 @@ GasSettings GasSettings::fromParams(const GasParams& params, const Vector3& grav
     settings.velocityRelaxation = params.velocityRelaxation;
     settings.pressureRelaxation = params.pressureRelaxation;
     settings.pressureSolver.tolerance = params.pressureTolerance;
+    settings.pressurePreconditioner = params.pressurePreconditioner == "jacobi" ? PressurePreconditioner::Jacobi
+                                      : params.pressurePreconditioner == "incomplete_cholesky"
+                                          ? PressurePreconditioner::BlockIncompleteCholesky
+                                      : params.pressurePreconditioner == "two_level" ? PressurePreconditioner::TwoLevelAggregation
+                                                                                     : PressurePreconditioner::Auto;
     return settings;
 }
 

@@ -12,11 +12,10 @@
 //
 // Kept cheap as the quick scene of tests/verification/test_paper_scenes_quick.cpp is, but with the case's
 // mesh and scale factor: 30 000 parcels (a 7 cm bed instead of 1.66 m), L2 contact scaling and E = 1e6 Pa
-// (the L3 contact at l = 67 needs a 1.1 µs DEM step), the quick scene's gas step of 0.4 ms, and the cells
-// renumbered by reverse Cuthill–McKee (the same cells; gmsh's extrusion order gives a cell bandwidth of
-// 93 639, and the pressure solve then needs 1 900 instead of 1 050 iterations per step). What remains
-// costs about 3 s per gas step on one core (≈ 1 100 pressure iterations of 95 550 cells), so the run is
-// five gas steps (2 ms). The in-process run attaches no writer: it writes no file, in cases/ or elsewhere.
+// (the L3 contact at l = 67 needs a 1.1 µs DEM step) and the quick scene's gas step of 0.4 ms; the case's
+// own reverse Cuthill–McKee renumbering and two-level pressure preconditioner. What remains costs about
+// 1.1 s per gas step on one core (≈ 100 pressure iterations of 95 550 cells; 3 s and 1 100 with the
+// incomplete Cholesky), so the run is five gas steps (2 ms). The in-process run attaches no writer: it writes no file, in cases/ or elsewhere.
 #include <algorithm>
 #include <cmath>
 #include <numbers>

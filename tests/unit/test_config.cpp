@@ -1,6 +1,7 @@
 // Case config reader: good configs load and round-trip through resolvedToml, defaults fill in from the
 // schema, overrides are validated like the file, and each kind of bad input throws an InputError whose
 // message starts with "file:line:" of the offending node and names the key.
+#include "engine/gas/GasSettings.hpp"
 #include "io/Config.hpp"
 #include "io/ConfigSchema.hpp"
 #include "io/NearestName.hpp"
@@ -117,6 +118,7 @@ non_orthogonal_correctors = 0
 velocity_relaxation = 0.7
 pressure_relaxation = 0.3
 pressure_tolerance = 1e-8
+pressure_preconditioner = "two_level"
 
 [particles]
 density = 2523
@@ -239,6 +241,9 @@ TEST(Config, FullConfigReadsEveryValue) {
     EXPECT_DOUBLE_EQ(params.gas->velocityRelaxation, 0.7);
     EXPECT_DOUBLE_EQ(params.gas->pressureRelaxation, 0.3);
     EXPECT_DOUBLE_EQ(params.gas->pressureTolerance, 1e-8);
+    EXPECT_EQ(params.gas->pressurePreconditioner, "two_level");
+    EXPECT_EQ(gas::GasSettings::fromParams(*params.gas, params.gravity, "case.toml").pressurePreconditioner,
+              gas::PressurePreconditioner::TwoLevelAggregation);
     EXPECT_DOUBLE_EQ(params.particles->density, 2523.0);
     EXPECT_EQ(params.particles->count, 1108700);
     EXPECT_DOUBLE_EQ(params.particles->restitution, 0.97);
