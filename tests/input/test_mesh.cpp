@@ -256,41 +256,34 @@ TEST(GoodMesh, TheBasesOfTheBatteryPass) {
 
 // Inputs found by tests/fuzz/fuzz_msh, kept as files in tests/input/data.
 TEST(FuzzFindings, RefusedBeforeGmshAllocatesForThem) {
+    struct Finding {
+        const char* name;       // tests/input/data/<name>.msh
+        const char* location;   // what follows the file in the message: ":<line>" or ""
+        const char* message;
+    };
+    const Finding findings[] = {
+        // Binary 4.1, node block 6 declares 1172926977 nodes: gmsh 4.8 asked for 9.4 GB.
+        {"fuzz_v41_binary_block_count", "", "$Nodes block 6 declares 1172926977 entries, more than the 76 left of the 81"},
+        // Binary 4.1, surface entity 25 declares 2^41 bounding curves: gmsh 4.8 asked for 8 TB.
+        {"fuzz_v41_binary_entity_count", "",
+         "$Entities entity 25 declares 2199023255805 bounding entities, more than its data holds"},
+        // Binary 4.1, an element names node 2147483715, which does not exist: gmsh 4.8 crashed (SIGSEGV in
+        // GModel::getMeshVertexByTag) and cgdem died with exit code 139.
+        {"fuzz_v41_binary_undefined_node_segv", "", "element 74 references node 2147483715, which $Nodes does not define"},
+        // Binary 2.2, a "$Elements" line inside a broken $MeshFormat: gmsh 4.8 read elements from there and asked
+        // for 13 GB.
+        {"fuzz_v22_binary_bad_alloc", ":8", "line \"$EndPhysicalNNodes$Nodes\" inside the $MeshFormat section"},
+        // Binary 2.2, an element block of gmsh type 60, whose length the pre-check could not know: gmsh 4.8
+        // crashed (SIGSEGV in GModel::_readMSH2).
+        {"fuzz_v22_binary_unknown_type", "", "binary $Elements block after element 16 has gmsh element type 60"},
+    };
     const fs::path data = fs::path(CGDEM_SOURCE_DIR) / "tests/input/data";
-    // A binary 4.1 mesh whose node block 6 declares 1172926977 nodes: gmsh 4.8 asked for 9.4 GB.
-    const fs::path file = data / "fuzz_v41_binary_block_count.msh";
-    expectRefused(runCgdem("mesh " + shellQuote(file.string()) + " --out " + shellQuote((kTmp / "fuzz_out").string()),
-                           {.seconds = 30, .virtualMemoryKiB = 2L << 20}),
-                  {"error: " + file.string() + ": $Nodes block 6 declares 1172926977 entries, more than the 76 left of the 81"},
-                  "fuzz_v41_binary_block_count");
-    // A binary 4.1 mesh whose surface entity 25 declares 2^41 bounding curves: gmsh 4.8 asked for 8 TB.
-    const fs::path entities = data / "fuzz_v41_binary_entity_count.msh";
-    expectRefused(runCgdem("mesh " + shellQuote(entities.string()) + " --out " + shellQuote((kTmp / "fuzz_out").string()),
-                           {.seconds = 30, .virtualMemoryKiB = 2L << 20}),
-                  {"error: " + entities.string() + ": $Entities entity 25 declares 2199023255805 bounding entities, more "
-                   "than its data holds"},
-                  "fuzz_v41_binary_entity_count");
-    // A binary 4.1 element naming node 2147483715, which does not exist: gmsh 4.8 crashed (SIGSEGV in
-    // GModel::getMeshVertexByTag); cgdem died with exit code 139.
-    const fs::path segv = data / "fuzz_v41_binary_undefined_node_segv.msh";
-    expectRefused(runCgdem("mesh " + shellQuote(segv.string()) + " --out " + shellQuote((kTmp / "fuzz_out").string()),
-                           {.seconds = 30, .virtualMemoryKiB = 2L << 20}),
-                  {"error: " + segv.string() + ": element 74 references node 2147483715, which $Nodes does not define"},
-                  "fuzz_v41_binary_undefined_node_segv");
-    // A binary 2.2 mesh with a "$Elements" line inside a broken $MeshFormat: gmsh 4.8 read elements from there
-    // and asked for 13 GB.
-    const fs::path stray = data / "fuzz_v22_binary_bad_alloc.msh";
-    expectRefused(runCgdem("mesh " + shellQuote(stray.string()) + " --out " + shellQuote((kTmp / "fuzz_out").string()),
-                           {.seconds = 30, .virtualMemoryKiB = 2L << 20}),
-                  {"error: " + stray.string() + ":8: line \"$EndPhysicalNNodes$Nodes\" inside the $MeshFormat section"},
-                  "fuzz_v22_binary_bad_alloc");
-    // A binary 2.2 element block of gmsh type 60, whose length the pre-check could not know: gmsh 4.8 crashed
-    // (SIGSEGV in GModel::_readMSH2).
-    const fs::path unknown = data / "fuzz_v22_binary_unknown_type.msh";
-    expectRefused(runCgdem("mesh " + shellQuote(unknown.string()) + " --out " + shellQuote((kTmp / "fuzz_out").string()),
-                           {.seconds = 30, .virtualMemoryKiB = 2L << 20}),
-                  {"error: " + unknown.string() + ": binary $Elements block after element 16 has gmsh element type 60"},
-                  "fuzz_v22_binary_unknown_type");
+    for (const Finding& finding : findings) {
+        const fs::path file = data / (std::string(finding.name) + ".msh");
+        expectRefused(runCgdem("mesh " + shellQuote(file.string()) + " --out " + shellQuote((kTmp / "fuzz_out").string()),
+                               {.seconds = 30, .virtualMemoryKiB = 2L << 20}),
+                      {"error: " + file.string() + finding.location + ": " + finding.message}, finding.name);
+    }
 }
 
 TEST(BadMeshFile, MissingFileOrFolderNamedAsMesh) {
