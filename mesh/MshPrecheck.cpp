@@ -397,9 +397,7 @@ private:
                 if (!fields(text).empty())
                     failAt(lines.line(), fmt::format("$Nodes lists more nodes than the {} it declares", declared));
         }
-        std::sort(tags.begin(), tags.end());
-        if (const auto twice = std::adjacent_find(tags.begin(), tags.end()); twice != tags.end())
-            fail(fmt::format("$Nodes defines node {} twice", *twice));
+        sortUniqueTags(tags);
 
         Lines lines(*this, elements);
         std::uint64_t declared = 0, seen = 0;
@@ -491,9 +489,7 @@ private:
                 at += bytes;
                 seen += count;
             }
-            std::sort(tags.begin(), tags.end());
-            if (const auto twice = std::adjacent_find(tags.begin(), tags.end()); twice != tags.end())
-                fail(fmt::format("$Nodes defines node {} twice", *twice));
+            sortUniqueTags(tags);
             at = elements.dataBegin + 32;
             seen = 0;
             for (std::uint64_t block = 0; block < elementBlocks; ++block) {
@@ -535,9 +531,7 @@ private:
             const bool isNodes = section == &nodes;
             const std::uint64_t blocks = isNodes ? nodeBlocks : elementBlocks, total = isNodes ? nodeTotal : elementTotal;
             if (!isNodes) {
-                std::sort(tags.begin(), tags.end());
-                if (const auto twice = std::adjacent_find(tags.begin(), tags.end()); twice != tags.end())
-                    fail(fmt::format("$Nodes defines node {} twice", *twice));
+                sortUniqueTags(tags);
             }
             Lines lines(*this, *section);
             lines.next(text);   // the section header, read by readCounts
@@ -668,9 +662,7 @@ private:
                 fail(fmt::format("binary $Nodes declares {} nodes, but its data ends after {}", declaredNodes, k));
             tags.push_back(int32At(at));
         }
-        std::sort(tags.begin(), tags.end());
-        if (const auto twice = std::adjacent_find(tags.begin(), tags.end()); twice != tags.end())
-            fail(fmt::format("$Nodes defines node {} twice", *twice));
+        sortUniqueTags(tags);
 
         const std::uint64_t declared = readCounts(elements, 1, false)[0];
         std::uint64_t at = dataStart(elements), seen = 0;
@@ -698,6 +690,14 @@ private:
             }
             seen += static_cast<std::uint64_t>(count);
         }
+    }
+
+    // Sorts the node tags for binary_search and refuses a tag defined twice.
+    template <class Tag>
+    void sortUniqueTags(std::vector<Tag>& tags) const {
+        std::sort(tags.begin(), tags.end());
+        if (const auto twice = std::adjacent_find(tags.begin(), tags.end()); twice != tags.end())
+            fail(fmt::format("$Nodes defines node {} twice", *twice));
     }
 
     // A binary element block's type fixes its byte length: one this table does not know cannot be stepped
