@@ -14,6 +14,10 @@ struct FaceDeltas {
     std::vector<Vec3> delta;             // d [m]
     std::vector<double> orthogonal;      // |S|^2 / (d . S) [m]
     std::vector<Vec3> correction;        // k = S - orthogonal d [m^2]
+    // Skewness of each internal face: x_f - x_f', with x_f' = w x_P + (1 - w) x_N the point where linear
+    // interpolation between the cell centres is exact [m]. Empty when no face is skewed (hexahedra, the
+    // prisms of a split hexahedron): then there is nothing to correct and nothing is stored.
+    std::vector<Vec3> skew;
 
     static FaceDeltas fromMesh(const mesh::Mesh& mesh);
     std::size_t memoryBytes() const;

@@ -17,6 +17,7 @@
 #include "engine/gas/ConvectionScheme.hpp"
 #include "engine/gas/DeterministicSum.hpp"
 #include "engine/gas/GasSolver.hpp"
+#include "engine/gas/GaussGradient.hpp"
 
 namespace cgdem::gas {
 
@@ -119,11 +120,12 @@ void GasSolver::assembleMomentum(double dt, const TimeWeights& weights, GasStepR
 void GasSolver::solveMomentum(GasStepReport& report) {
     const mesh::Mesh& m = *mesh_;
     pressureGradient_.compute(state_.pressure.data(), boundaryPressure_.data(), pressureGradientValues_, pressureHessian_);
+    gaussGradient(m, deltas_, state_.pressure.data(), boundaryPressure_.data(), pressureGradientValues_, pressureForceGradient_);
     const JacobiPreconditioner preconditioner(momentum_);
     ScalarField rhs(m.nCells()), x(m.nCells());
     for (int i = 0; i < 3; ++i) {
         parallelFor(m.nCells(), [&](std::int64_t c) {
-            rhs[c] = momentumSource_(c, i) - pressureCoefficient_[c] * m.cellVolumes[c] * pressureGradientValues_(c, i);
+            rhs[c] = momentumSource_(c, i) - pressureCoefficient_[c] * m.cellVolumes[c] * pressureForceGradient_(c, i);
         });
         x = state_.velocity.col(i);
         const SolveResult result = solveBiCgStab(momentum_, rhs, x, preconditioner, settings_.momentumSolver);

@@ -6,6 +6,15 @@
 // continuity sum_f F_f = -V d(eps)/dt gives the pressure equation. ddtCorr replaces the interpolated old
 // velocity in HbyA_f by the old face flux (OpenFOAM fvcDdtPhiCorr), so that the converged flux does not
 // depend on the time step and no checkerboard grows at small dt.
+//
+// The pressure force (momentum source and velocity update) is the Gauss gradient of p (GaussGradient.hpp),
+// the negative transpose of the divergence of interpolated velocities, and not the least-squares gradient.
+// On cells without pairs of opposite faces (prisms, tetrahedra) the continuity equation's truncation error
+// alternates between neighbouring cells; the pressure answers with a grid-scale mode of amplitude O(h)
+// that the Gauss sum does not see, while a least-squares fit turns it into a smooth bias that the
+// velocity inherits. Measured on the manufactured solution of tests/verification/test_gas_manufactured.cpp:
+// prisms 6/12/24 went from orders 1.98, 1.17 to 2.25, 2.30; Kuhn tetrahedra 5/10/20 (with the skewness
+// correction of HbyA_f below) reach 1.70, 1.96.
 #include <algorithm>
 #include <cmath>
 #include <memory>
@@ -14,6 +23,7 @@
 #include "engine/gas/ConjugateGradient.hpp"
 #include "engine/gas/DeterministicSum.hpp"
 #include "engine/gas/GasSolver.hpp"
+#include "engine/gas/GaussGradient.hpp"
 #include "engine/gas/TwoLevelAggregation.hpp"
 
 namespace cgdem::gas {
@@ -53,6 +63,7 @@ void GasSolver::correctPressure(double dt, const TimeWeights& weights, GasStepRe
         localDiagonal[c] = rho * weights.current * state_.voidage[c] / dt + state_.exchangeCoefficient[c];
     });
     const bool modelA = settings_.model == MomentumModel::A;
+    const bool skewed = !deltas_.skew.empty();
     std::vector<double> predicted(m.nFaces()), faceDiffusivity(m.nFaces(), 0.0), coefficient(nInternal);
     parallelFor(nInternal, [&](std::int64_t f) {
         const mesh::Index owner = m.owner[f], neighbour = m.neighbour[f];
@@ -70,7 +81,14 @@ void GasSolver::correctPressure(double dt, const TimeWeights& weights, GasStepRe
             rho / (dt * aFace) *
             (weights.old * (state_.fluxOld[f] - oldFace(state_.velocityOld, state_.voidageOld)) -
              weights.oldOld * (state_.fluxOldOld[f] - oldFace(state_.velocityOldOld, state_.voidageOldOld)));
-        predicted[f] = eps * (hByAFace.dot(area) + ddtCorrection);
+        // On a skewed face (tetrahedra) the linear interpolation is exact at x_f', not at the face centre:
+        // without the correction the flux divergence of a linear velocity field is off by O(1).
+        double skewCorrection = 0.0;
+        if (skewed)
+            for (int i = 0; i < 3; ++i)
+                skewCorrection += area[i] * deltas_.skew[f].dot(w * velocityGradients_[i].row(owner).transpose() +
+                                                                (1.0 - w) * velocityGradients_[i].row(neighbour).transpose());
+        predicted[f] = eps * (hByAFace.dot(area) + ddtCorrection + skewCorrection);
         faceDiffusivity[f] = eps * (modelA ? eps : 1.0) / aFace;
         coefficient[f] = faceDiffusivity[f] * deltas_.orthogonal[f];
     });
@@ -179,6 +197,7 @@ void GasSolver::correctPressure(double dt, const TimeWeights& weights, GasStepRe
         state_.pressure = previousPressure + settings_.pressureRelaxation * (state_.pressure - previousPressure);
     updateFluxBoundaryPressure();
     pressureGradient_.compute(state_.pressure.data(), boundaryPressure_.data(), pressureGradientValues_, pressureHessian_);
+    gaussGradient(m, deltas_, state_.pressure.data(), boundaryPressure_.data(), pressureGradientValues_, pressureForceGradient_);
     if (reconstruction_) {
         // u = R(F) / ε: the cell velocity of the conservative face fluxes (FluxReconstruction.hpp).
         VectorField fluxVelocity;
@@ -188,7 +207,7 @@ void GasSolver::correctPressure(double dt, const TimeWeights& weights, GasStepRe
         });
     } else {
         parallelFor(nCells, [&](std::int64_t c) {
-            state_.velocity.row(c) = hByA.row(c) - diffusivity[c] * pressureGradientValues_.row(c);
+            state_.velocity.row(c) = hByA.row(c) - diffusivity[c] * pressureForceGradient_.row(c);
         });
     }
     updateBoundaryConditions();

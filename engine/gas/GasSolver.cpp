@@ -52,6 +52,7 @@ GasSolver::GasSolver(std::shared_ptr<const mesh::Mesh> mesh, GasSettings setting
       pressureCoefficient_(ScalarField::Ones(mesh_->nCells())) {
     const mesh::Mesh& m = *mesh_;
     pressureGradientValues_ = VectorField::Zero(m.nCells(), 3);
+    pressureForceGradient_ = VectorField::Zero(m.nCells(), 3);
     // Read by the face corrections before the first pressure gradient when there is no momentum predictor.
     if (gradientOrder_ == GradientOrder::Quadratic) pressureHessian_ = HessianField::Zero(m.nCells(), 6);
     for (mesh::Index b = 0; b < m.nBoundaryFaces(); ++b) {
@@ -255,7 +256,7 @@ std::size_t GasSolver::memoryBytes() const {
     const std::size_t cells = static_cast<std::size_t>(mesh_->nCells());
     return state_.memoryBytes() + deltas_.memoryBytes() + pattern_->memoryBytes() + velocityGradient_.memoryBytes() +
            pressureGradient_.memoryBytes() + voidageGradient_.memoryBytes() + momentum_.memoryBytes() +
-           pressureEquation_.memoryBytes() + (turbulence_ ? turbulence_->memoryBytes() : 0) + sizeof(double) * (cells * (3 + 1 + 9 + 3 + (gradientOrder_ == GradientOrder::Quadratic ? 24 : 0)) + boundaryPressure_.size());
+           pressureEquation_.memoryBytes() + (turbulence_ ? turbulence_->memoryBytes() : 0) + sizeof(double) * (cells * (3 + 1 + 9 + 3 + 3 + (gradientOrder_ == GradientOrder::Quadratic ? 24 : 0)) + boundaryPressure_.size());
 }
 
 } // namespace cgdem::gas

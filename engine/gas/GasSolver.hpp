@@ -72,7 +72,10 @@ public:
     ScalarField staticPressure() const;
     // Mass imbalance of each cell in the last step [m3/s]: sum of outward fluxes + V d(eps)/dt.
     const ScalarField& lastImbalance() const { return imbalance_; }
-    // Cell gradient of p_rgh of the last pressure correction [Pa/m] (the coupling's pressure-gradient force).
+    // Least-squares cell gradient of p_rgh of the last pressure correction [Pa/m]: the coupling's pressure-
+    // gradient force on the parcels. Not the Gauss gradient that pushes the gas (GasPressure.cpp): its grid-
+    // scale truncation error, which the gas's viscous operator damps, a parcel integrates as a force. On the
+    // stretched prisms of tests/stability/test_bad_cell_shapes.cpp it broke the parcels' energy budget.
     const VectorField& pressureGradient() const { return pressureGradientValues_; }
     std::size_t memoryBytes() const;
     GradientOrder gradientOrder() const { return gradientOrder_; }
@@ -113,7 +116,9 @@ private:
     CellMatrix momentum_, pressureEquation_;
     VectorField momentumSource_;             // right-hand side without the pressure gradient [N]
     ScalarField pressureCoefficient_;        // eps (Model A) or 1 (Model B)
-    VectorField velocityGradients_[3], pressureGradientValues_;
+    // pressureGradientValues_: the least-squares gradient of p_rgh (face corrections, skewness, boundary
+    // pressure, parcels); pressureForceGradient_: the Gauss gradient, the gas's pressure force.
+    VectorField velocityGradients_[3], pressureGradientValues_, pressureForceGradient_;
     HessianField velocityHessians_[3], pressureHessian_;
     ScalarField imbalance_;
     std::unique_ptr<FluxReconstruction> reconstruction_;   // only with VelocityUpdate::FaceFlux

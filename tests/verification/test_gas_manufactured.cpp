@@ -138,14 +138,11 @@ void expectSecondOrder(mesh::CellType type, int coarse, const char* name) {
 } // namespace
 
 TEST(GasManufactured, SecondOrderOnHexahedra) { expectSecondOrder(mesh::CellType::Hexa, 6, "hex"); }
-// Tetrahedra 4 -> 8 divisions (measured 0.1358 -> 0.0448, order 1.60); prisms 6 -> 12 (0.0760 -> 0.0192,
-// order 1.98).
-TEST(GasManufactured, ConvergesOnTetrahedra) { expectConvergence(mesh::CellType::Tetra, 4, 1.5, "tet"); }
-TEST(GasManufactured, ConvergesOnPrisms) { expectConvergence(mesh::CellType::Prism, 6, 1.8, "prism"); }
-// Disabled: the third refinement falls short of 1.8 (tetrahedra 8 -> 16: 0.0448 -> 0.0181, order 1.31;
-// prisms 12 -> 24: 0.0192 -> 0.0086, order 1.16) and each finest level takes ~1.5 min. The remaining first-
-// order part comes from the pressure-velocity coupling: the momentum equation alone (no pressure correction)
-// converges at order 2.0 on the same prisms, the coupled Stokes-Darcy problem at 0.7. Run with
-// --gtest_also_run_disabled_tests.
-TEST(GasManufactured, DISABLED_SecondOrderOnTetrahedra) { expectSecondOrder(mesh::CellType::Tetra, 4, "tet"); }
-TEST(GasManufactured, DISABLED_SecondOrderOnPrisms) { expectSecondOrder(mesh::CellType::Prism, 6, "prism"); }
+// Tetrahedra 5 -> 10 -> 20 divisions (measured 0.1109, 0.0342, 0.0088: orders 1.70, 1.96), prisms 6 -> 12 -> 24
+// (0.0880, 0.0185, 0.0037: 2.25, 2.30). Before the pressure force became the Gauss gradient (GasPressure.cpp)
+// the prisms stalled at 1.17 and the tetrahedra at 1.31 on the third mesh. The finest tetrahedral level takes
+// about two minutes; the two-level checks below are the quick version that the sanitizer build runs.
+TEST(GasManufactured, SecondOrderOnTetrahedra) { expectSecondOrder(mesh::CellType::Tetra, 5, "tet"); }
+TEST(GasManufactured, SecondOrderOnPrisms) { expectSecondOrder(mesh::CellType::Prism, 6, "prism"); }
+TEST(GasManufactured, ConvergesOnTetrahedra) { expectConvergence(mesh::CellType::Tetra, 5, 1.6, "tet"); }
+TEST(GasManufactured, ConvergesOnPrisms) { expectConvergence(mesh::CellType::Prism, 6, 2.0, "prism"); }
