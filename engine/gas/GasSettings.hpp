@@ -30,7 +30,7 @@ constexpr long kTwoLevelFromCells = 100000;
 // face more than 5 degrees non-orthogonal), linear on orthogonal hexahedra where both are second order.
 enum class GradientChoice { Auto, Linear, Quadratic };
 
-// The pressure part of the cell velocity after each pressure solve: −(pc rA) ∇p_c from the cell gradient,
+// The pressure part of the cell velocity after each pressure solve: −(pc rA) ∇p_c from the Gauss gradient,
 // or reconstructed from the face flux corrections (FluxReconstruction.hpp).
 enum class VelocityUpdate { CellGradient, FaceFlux };
 
