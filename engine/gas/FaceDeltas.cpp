@@ -1,7 +1,5 @@
 #include "engine/gas/FaceDeltas.hpp"
 
-#include <algorithm>
-
 #include "engine/gas/DeterministicSum.hpp"
 
 namespace cgdem::gas {
@@ -26,13 +24,15 @@ FaceDeltas FaceDeltas::fromMesh(const mesh::Mesh& mesh) {
     });
     // A skewness below 1e-6 of the centre distance is round-off of an unskewed face.
     std::vector<Vec3> skew(static_cast<std::size_t>(mesh.nInternalFaces));
-    std::vector<char> skewed(static_cast<std::size_t>(mesh.nInternalFaces), 0);
     parallelFor(mesh.nInternalFaces, [&](std::int64_t f) {
         const double w = mesh.faceWeights[f];
         skew[f] = mesh.faceCentres[f] - (w * mesh.cellCentres[mesh.owner[f]] + (1.0 - w) * mesh.cellCentres[mesh.neighbour[f]]);
-        skewed[f] = skew[f].norm() > 1e-6 * deltas.delta[f].norm() ? 1 : 0;
     });
-    if (std::find(skewed.begin(), skewed.end(), 1) != skewed.end()) deltas.skew = std::move(skew);
+    for (std::size_t f = 0; f < skew.size(); ++f)
+        if (skew[f].norm() > 1e-6 * deltas.delta[f].norm()) {
+            deltas.skew = std::move(skew);
+            break;
+        }
     return deltas;
 }
 

@@ -2,7 +2,7 @@
 // Cell gradient by the divergence theorem, grad phi_P = (1 / V_P) sum_f phi_f S_f, with phi_f interpolated
 // linearly between the cell centres and, on skewed faces, corrected to the face centre with a given cell
 // gradient: phi_f = w phi_P + (1 - w) phi_N + s_f . (w g_P + (1 - w) g_N), s_f the face skewness
-// (Ferziger & Perić 2002, Computational Methods for Fluid Dynamics, §8.6.1). On a boundary face phi_f is
+// (Ferziger & Perić 2002, Computational Methods for Fluid Dynamics, ch. 8). On a boundary face phi_f is
 // the boundary value.
 //
 // It is the gas solver's pressure force (GasPressure.cpp says why it is not the least-squares gradient).
