@@ -116,16 +116,9 @@ double steadyError(mesh::CellType type, int n) {
     return std::sqrt(error / norm);
 }
 
-// Two refinements on tetrahedra or prisms: the quadratic least-squares gradients (gas.gradient = auto) make
+// Three refinements. On tetrahedra and prisms the quadratic least-squares gradients (gas.gradient = auto) make
 // the viscous and pressure face gradients exact for quadratic fields; with the linear face-neighbour fit the
 // tetrahedral error stalls (0.19, 0.15, 0.14 on 4, 8, 16 divisions: an O(1) truncation error).
-void expectConvergence(mesh::CellType type, int coarse, double minimumOrder, const char* name) {
-    const double e1 = steadyError(type, coarse), e2 = steadyError(type, 2 * coarse);
-    const double order = std::log2(e1 / e2);
-    std::printf("%s: L2 errors %.3e %.3e, order %.2f\n", name, e1, e2, order);
-    EXPECT_GE(order, minimumOrder) << name;
-}
-
 void expectSecondOrder(mesh::CellType type, int coarse, const char* name) {
     const double e1 = steadyError(type, coarse), e2 = steadyError(type, 2 * coarse), e3 = steadyError(type, 4 * coarse);
     const double order12 = std::log2(e1 / e2), order23 = std::log2(e2 / e3);
@@ -141,8 +134,6 @@ TEST(GasManufactured, SecondOrderOnHexahedra) { expectSecondOrder(mesh::CellType
 // Tetrahedra 5 -> 10 -> 20 divisions (measured 0.1109, 0.0342, 0.0088: orders 1.70, 1.96), prisms 6 -> 12 -> 24
 // (0.0880, 0.0185, 0.0037: 2.25, 2.30). Before the pressure force became the Gauss gradient (GasPressure.cpp)
 // the prisms stalled at 1.17 and the tetrahedra at 1.31 on the third mesh. The finest tetrahedral level takes
-// about two minutes; the two-level checks below are the quick version that the sanitizer build runs.
+// about two minutes.
 TEST(GasManufactured, SecondOrderOnTetrahedra) { expectSecondOrder(mesh::CellType::Tetra, 5, "tet"); }
 TEST(GasManufactured, SecondOrderOnPrisms) { expectSecondOrder(mesh::CellType::Prism, 6, "prism"); }
-TEST(GasManufactured, ConvergesOnTetrahedra) { expectConvergence(mesh::CellType::Tetra, 5, 1.6, "tet"); }
-TEST(GasManufactured, ConvergesOnPrisms) { expectConvergence(mesh::CellType::Prism, 6, 2.0, "prism"); }
