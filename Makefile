@@ -62,7 +62,8 @@ fuzz: deps
 # mesher leaks, a oneTBB header's vptr downcast), each with its reason; cgdem's own code is never
 # suppressed. (CGDEM_SANITIZE=ON gives the same sanitizers in a gcc build.)
 # The psri column on its 11 mm mesh (95 550 cells) takes over ten minutes under ASan; it runs in `make test`.
-SANITIZE_EXCLUDE = PsriFineMesh
+# The skewed gas column keeps its Euler, cell-gradient run under ASan; its BDF2 and face-flux twins take the same path.
+SANITIZE_EXCLUDE = PsriFineMesh|GasSkewedColumn.PlugFlowStaysPlugWith(Bdf2|FaceFlux)
 sanitize: deps
 	$(SANITIZE_CONFIGURE)
 	cmake --build $(SANITIZE_BUILD) -j $(JOBS)

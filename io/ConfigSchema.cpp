@@ -154,7 +154,7 @@ std::vector<SectionSchema> buildSchema() {
          key("gradient", VT::String, std::string("auto"), oneOf({"auto", "linear", "quadratic"}), "",
              "Cell gradients: linear least squares on the face neighbours, quadratic on the vertex neighbours (second order on tetrahedra and prisms), or auto (quadratic unless every cell is an orthogonal hexahedron)."),
          key("velocity_update", VT::String, std::string("auto"), oneOf({"auto", "cell_gradient", "face_flux"}), "",
-             "Pressure part of the cell velocity: from the cell pressure gradient (the Gauss sum of the face pressures, second order on hexahedra, prisms and tetrahedra), or reconstructed from the conservative face fluxes (robust where the drag coefficient jumps between cells, as at the surface of a dense bed); auto = face_flux with [particles], cell_gradient without."),
+             "Pressure part of the cell velocity: from the cell pressure gradient (the Gauss sum of the face pressures, second order on hexahedra, prisms and tetrahedra), or reconstructed from the pressure terms of the conservative face fluxes (robust where the drag coefficient jumps between cells, as at the surface of a dense bed); auto = face_flux with [particles], cell_gradient without."),
          key("time_scheme", VT::String, std::string("euler"), oneOf({"euler", "bdf2"}), "",
              "Time discretisation: implicit Euler or second-order backward differences."),
          key("momentum_predictor", VT::String, std::string("on"), oneOf({"on", "off"}), "",

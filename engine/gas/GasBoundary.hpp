@@ -4,8 +4,9 @@
 // velocity is interstitial, so an inlet face carries u_b = U / eps_b.
 //   velocity_inlet   fixed u_b (vector, or normal speed into the domain); zero-gradient pressure
 //   mass_flow_inlet  uniform normal superficial velocity m / (rho A_patch) into the domain
-//   pressure_outlet  fixed static pressure; zero-gradient velocity on outflow, on backflow only the
-//                    normal component enters (no tangential momentum is drawn in)
+//   pressure_outlet  fixed static pressure on outflow, zero-gradient velocity; on backflow the ambient is a
+//                    reservoir at rest (total pressure p + ½ ρ u_n² fixed) and only the normal component
+//                    enters (no tangential momentum is drawn in)
 //   wall             no slip; slip_wall: zero normal velocity, zero tangential stress
 #include <array>
 #include <functional>

@@ -31,6 +31,21 @@ void GasSolver::computeVelocityGradients() {
     }
 }
 
+void GasSolver::computeOldVelocityGradients(const TimeWeights& weights) {
+    if (deltas_.skew.empty()) return;
+    const mesh::Mesh& m = *mesh_;
+    std::vector<double> boundaryValues(m.nBoundaryFaces());
+    HessianField hessian;
+    const auto levels = [&](const VectorField& velocity, VectorField* gradients) {
+        for (int i = 0; i < 3; ++i) {
+            for (mesh::Index b = 0; b < m.nBoundaryFaces(); ++b) boundaryValues[b] = state_.boundaryVelocity(b, i);
+            velocityGradient_.compute(velocity.col(i).data(), boundaryValues.data(), gradients[i], hessian);
+        }
+    };
+    levels(state_.velocityOld, oldVelocityGradients_);
+    if (weights.oldOld != 0.0) levels(state_.velocityOldOld, oldOldVelocityGradients_);
+}
+
 void GasSolver::assembleMomentum(double dt, const TimeWeights& weights, GasStepReport& report) {
     const mesh::Mesh& m = *mesh_;
     const double rho = settings_.density, viscosity = settings_.viscosity;

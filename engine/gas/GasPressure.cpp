@@ -73,21 +73,32 @@ void GasSolver::correctPressure(double dt, const TimeWeights& weights, GasStepRe
         const double aFace = w * perVolumeDiagonal[owner] + (1.0 - w) * perVolumeDiagonal[neighbour];
         const double ownerShare = w * localDiagonal[owner] / (w * localDiagonal[owner] + (1.0 - w) * localDiagonal[neighbour]);
         const Vec3 hByAFace = ownerShare * hByA.row(owner).transpose() + (1.0 - ownerShare) * hByA.row(neighbour).transpose();
-        const auto oldFace = [&](const VectorField& velocity, const ScalarField& voidage) {
-            return (w * voidage[owner] * velocity.row(owner) + (1.0 - w) * voidage[neighbour] * velocity.row(neighbour))
-                .dot(area.transpose());
-        };
-        const double ddtCorrection =
-            rho / (dt * aFace) *
-            (weights.old * (state_.fluxOld[f] - oldFace(state_.velocityOld, state_.voidageOld)) -
-             weights.oldOld * (state_.fluxOldOld[f] - oldFace(state_.velocityOldOld, state_.voidageOldOld)));
         // On a skewed face (tetrahedra) the linear interpolation is exact at x_f', not at the face centre:
         // without the correction the flux divergence of a linear velocity field is off by O(1).
-        double skewCorrection = 0.0;
-        if (skewed)
+        const auto skewPart = [&](const VectorField* gradients) {
+            double sum = 0.0;
             for (int i = 0; i < 3; ++i)
-                skewCorrection += area[i] * deltas_.skew[f].dot(w * velocityGradients_[i].row(owner).transpose() +
-                                                                (1.0 - w) * velocityGradients_[i].row(neighbour).transpose());
+                sum += area[i] * deltas_.skew[f].dot(w * gradients[i].row(owner).transpose() +
+                                                     (1.0 - w) * gradients[i].row(neighbour).transpose());
+            return sum;
+        };
+        // The old face velocity that ddtCorr replaces by the old flux, interpolated as the flux was: with the
+        // skewness part of its own time level. Without it the old flux's skewness part stays in ddtCorr and
+        // the new one is added on top, step after step; a pure-gas column on the semi-circular hex mesh of
+        // cases/psri_semicircular (30 mm) then diverged within 0.1 s at any time step
+        // (tests/stability/test_gas_skewed_column.cpp).
+        const auto oldFace = [&](const VectorField& velocity, const ScalarField& voidage, const VectorField* gradients) {
+            double face = (w * voidage[owner] * velocity.row(owner) + (1.0 - w) * voidage[neighbour] * velocity.row(neighbour))
+                              .dot(area.transpose());
+            if (skewed) face += (w * voidage[owner] + (1.0 - w) * voidage[neighbour]) * skewPart(gradients);
+            return face;
+        };
+        double ddtCorrection = weights.old * (state_.fluxOld[f] - oldFace(state_.velocityOld, state_.voidageOld, oldVelocityGradients_));
+        if (weights.oldOld != 0.0)
+            ddtCorrection -= weights.oldOld * (state_.fluxOldOld[f] -
+                                               oldFace(state_.velocityOldOld, state_.voidageOldOld, oldOldVelocityGradients_));
+        ddtCorrection *= rho / (dt * aFace);
+        const double skewCorrection = skewed ? skewPart(velocityGradients_) : 0.0;
         predicted[f] = eps * (hByAFace.dot(area) + ddtCorrection + skewCorrection);
         faceDiffusivity[f] = eps * (modelA ? eps : 1.0) / aFace;
         coefficient[f] = faceDiffusivity[f] * deltas_.orthogonal[f];
@@ -199,12 +210,20 @@ void GasSolver::correctPressure(double dt, const TimeWeights& weights, GasStepRe
     pressureGradient_.compute(state_.pressure.data(), boundaryPressure_.data(), pressureGradientValues_, pressureHessian_);
     gaussGradient(m, deltas_, state_.pressure.data(), boundaryPressure_.data(), pressureGradientValues_, pressureForceGradient_);
     if (reconstruction_) {
-        // u = R(F) / ε: the cell velocity of the conservative face fluxes (FluxReconstruction.hpp).
-        VectorField fluxVelocity;
-        reconstruction_->reconstruct(state_.flux, fluxVelocity);
-        parallelFor(nCells, [&](std::int64_t c) {
-            state_.velocity.row(c) = fluxVelocity.row(c) / state_.voidage[c];
+        // u = HbyA + R(δ): the cell's own momentum balance plus the pressure part of its face velocities
+        // (FluxReconstruction.hpp), δ_f = F_f / ε_f − HbyA_f·S_f. On internal faces that is the flux's pressure
+        // term, (F_f − F*_f) / ε_f; on boundary faces HbyA_f is the cell's, so a wall or inlet face brings the
+        // cell's velocity to the prescribed flux and an outlet face adds its pressure term.
+        std::vector<double> faceCorrection(m.nFaces(), 0.0);
+        parallelFor(m.nFaces(), [&](std::int64_t f) {
+            const double eps = state_.faceVoidage[f];
+            if (!(eps > 0.0)) return;
+            if (m.isInternal(static_cast<mesh::Index>(f))) faceCorrection[f] = (state_.flux[f] - predicted[f]) / eps;
+            else faceCorrection[f] = state_.flux[f] / eps - hByA.row(m.owner[f]).dot(m.faceAreas[f].transpose());
         });
+        VectorField correction;
+        reconstruction_->reconstruct(faceCorrection, correction);
+        parallelFor(nCells, [&](std::int64_t c) { state_.velocity.row(c) = hByA.row(c) + correction.row(c); });
     } else {
         parallelFor(nCells, [&](std::int64_t c) {
             state_.velocity.row(c) = hByA.row(c) - diffusivity[c] * pressureForceGradient_.row(c);

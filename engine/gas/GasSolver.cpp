@@ -170,9 +170,17 @@ void GasSolver::updateBoundaryConditions() {
             value = cell - cell.dot(normal) * normal;
             state_.flux[f] = 0.0;
             break;
-        case BoundaryKind::PressureOutlet:
+        case BoundaryKind::PressureOutlet: {
             value = state_.flux[f] >= 0.0 ? cell : Vec3(cell.dot(normal) * normal);
+            // Backflow comes from the ambient at rest: its total pressure, not its static pressure, is the
+            // outlet's (OpenFOAM's totalPressure), p_b = p_0 − ½ ρ u_n². With the static pressure held instead,
+            // gas entering an outlet face gains ½ ρ u_n² that nothing supplied, and one face's inflow grew
+            // without bound under a bed that filled the column (cases/psri_semicircular/README.md).
+            const double inflowSpeed = state_.flux[f] < 0.0 && eps > 0.0 ? state_.flux[f] / (eps * area.norm()) : 0.0;
+            boundaryPressure_[b] = condition.pressure - settings_.density * settings_.gravity.dot(m.faceCentres[f]) -
+                                   0.5 * settings_.density * inflowSpeed * inflowSpeed;
             break;
+        }
         }
         state_.boundaryVelocity.row(b) = value.transpose();
     });
@@ -194,6 +202,7 @@ GasStepReport GasSolver::advance(double dt) {
     if (settings_.model == MomentumModel::A) pressureCoefficient_ = state_.voidage;
     else pressureCoefficient_.setOnes();
     updateBoundaryConditions();
+    computeOldVelocityGradients(weights);
     for (int outer = 0; outer < settings_.outerCorrectors; ++outer) {
         assembleMomentum(dt, weights, report);
         if (settings_.momentumPredictor) solveMomentum(report);
@@ -254,7 +263,10 @@ ScalarField GasSolver::staticPressure() const {
 
 std::size_t GasSolver::memoryBytes() const {
     const std::size_t cells = static_cast<std::size_t>(mesh_->nCells());
-    return state_.memoryBytes() + deltas_.memoryBytes() + pattern_->memoryBytes() + velocityGradient_.memoryBytes() +
+    std::size_t oldGradients = 0;
+    for (int i = 0; i < 3; ++i)
+        oldGradients += sizeof(double) * static_cast<std::size_t>(oldVelocityGradients_[i].size() + oldOldVelocityGradients_[i].size());
+    return oldGradients + state_.memoryBytes() + deltas_.memoryBytes() + pattern_->memoryBytes() + velocityGradient_.memoryBytes() +
            pressureGradient_.memoryBytes() + voidageGradient_.memoryBytes() + momentum_.memoryBytes() +
            pressureEquation_.memoryBytes() + (turbulence_ ? turbulence_->memoryBytes() : 0) + sizeof(double) * (cells * (3 + 1 + 9 + 3 + 3 + (gradientOrder_ == GradientOrder::Quadratic ? 24 : 0)) + boundaryPressure_.size());
 }

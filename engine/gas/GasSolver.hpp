@@ -96,6 +96,9 @@ private:
     void solveMomentum(GasStepReport& report);
     void correctPressure(double dt, const TimeWeights& weights, GasStepReport& report);
     void computeVelocityGradients();
+    // ∇u of the old time levels, for the skewness part of the old face velocities in ddtCorr (GasPressure.cpp);
+    // only on meshes with skewed faces.
+    void computeOldVelocityGradients(const TimeWeights& weights);
     ScalarField computeImbalance(double dt, const TimeWeights& weights) const;
     // d(eps)/dt of cell c over this step: the coupling's solids-flux rate if given, else the time levels'.
     double voidageRateAt(mesh::Index c, double dt, const TimeWeights& weights) const;
@@ -120,6 +123,8 @@ private:
     // pressure, parcels); pressureForceGradient_: the Gauss gradient, the gas's pressure force.
     VectorField velocityGradients_[3], pressureGradientValues_, pressureForceGradient_;
     HessianField velocityHessians_[3], pressureHessian_;
+    // ∇u^n and ∇u^{n-1} (BDF2) per component: allocated only when FaceDeltas holds skewness vectors.
+    VectorField oldVelocityGradients_[3], oldOldVelocityGradients_[3];
     ScalarField imbalance_;
     std::unique_ptr<FluxReconstruction> reconstruction_;   // only with VelocityUpdate::FaceFlux
     std::unique_ptr<mesh::CellClusters> pressureAggregates_;   // only with PressurePreconditioner::TwoLevelAggregation

@@ -402,16 +402,6 @@ void expectPrismMesh(const std::string& name, double triangle, const std::string
     EXPECT_GT(shapes.maxEdgeAspect, minEdgeAspect);
 }
 
-void prismsRun(const std::string& name, double triangle, const std::string& layers, double minEdgeAspect, double inlet) {
-    expectPrismMesh(name, triangle, layers, minEdgeAspect);
-    // Zero parcels (the gas alone in the coupled scene), then 300, as for the slivers.
-    const auto gas = runPrisms(name + "_no_parcels", triangle, layers, inlet, 0);
-    stability::expectStable(gas, kMinVoidage, speedBound(kPrismHeight, inlet));
-    const auto w = runPrisms(name, triangle, layers, inlet, 300);
-    stability::expectStable(w, kMinVoidage, speedBound(kPrismHeight, inlet));
-    EXPECT_EQ(w.parcels, 300) << "nothing leaves in 50 ms";
-}
-
 } // namespace
 
 // Pancakes: 40 layers of 0.05 mm over the first 2 mm under 5 mm triangles (edge aspect about 100), then 19
@@ -462,4 +452,23 @@ TEST(BadCellShapes, ThinPrismLayersUnderTheBedRunWithTheirRemediesAndAreExplaine
 }
 
 // Needles: 1 mm triangles in 2 layers of 50 mm (edge aspect 50 and more): the parcels are three cells wide.
-TEST(BadCellShapes, TallPrismNeedlesRun) { prismsRun("tall_prisms", 0.001, "2", 50.0, 2.0); }
+// The gas alone runs. With the parcels and no smoothing, each 3 mm parcel's volume lands in one needle cell,
+// which it overfills (14 mm³ in 12–27 mm³), so the cell clamps at ε_min = 0.35 beside cells at ε = 1: the
+// packed-bed drag of a bed that is one parcel sits in a single cell of a dilute suspension (ε ≈ 0.9 once
+// smoothed). The parcels then gain 1.8 mJ in 45 ms against 0.34 mJ of boundary work, and the energy budget
+// stops the run naming smoothing as the remedy. (It ran until 2026-12 because the gas velocity u = R(F)/ε_c
+// of those clamped cells held the parcels nearly still, 5e-5 J of kinetic energy against 8.6e-4 J when
+// smoothed: engine/gas/FluxReconstruction.hpp.) Smoothed over one parcel diameter it runs, nothing leaves.
+TEST(BadCellShapes, TallPrismNeedlesRunSmoothedAndAreExplainedWithout) {
+    const double triangle = 0.001, inlet = 2.0;
+    expectPrismMesh("tall_prisms", triangle, "2", 50.0);
+    const auto gas = runPrisms("tall_prisms_no_parcels", triangle, "2", inlet, 0);
+    stability::expectStable(gas, kMinVoidage, speedBound(kPrismHeight, inlet));
+    const auto unsmoothed = runPrisms("tall_prisms", triangle, "2", inlet, 300);
+    EXPECT_NE(unsmoothed.refusal.find("check: energy budget"), std::string::npos) << unsmoothed.refusal;
+    EXPECT_NE(unsmoothed.refusal.find("coupling.smoothing"), std::string::npos) << unsmoothed.refusal;
+    const auto smoothed = runPrisms("tall_prisms_smoothed", triangle, "2", inlet, 300,
+                                    {"coupling.smoothing=\"diffusion\"", "coupling.bandwidth=0.003"});
+    stability::expectStable(smoothed, kMinVoidage, speedBound(kPrismHeight, inlet));
+    EXPECT_EQ(smoothed.parcels, 300) << "nothing leaves in 50 ms";
+}

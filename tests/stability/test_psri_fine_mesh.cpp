@@ -180,7 +180,7 @@ TEST(PsriFineMesh, FccBedAtL3Of300000On11mmCellsStaysBounded) {
     // Energy: drag, contacts and viscosity only dissipate, so the parcels' kinetic plus potential energy
     // can rise by no more than the work the gas brought in through the boundary (mechanical energy balance
     // of the mixture, Gidaspow 1994, "Multiphase Flow and Fluidization", Ch. 1), at every step. Measured:
-    // at most 0.63 of it. (The lagged drag exchange of these dense, stiff cells makes energy once the
+    // at most 0.60 of it. (The lagged drag exchange of these dense, stiff cells makes energy once the
     // gas step reaches the primary relaxation time, the open issue of cases/psri_semicircular/README.md:
     // the same five steps reach 0.99 of the supply at 1 ms, and at 2 ms and 4 ms give the parcels 0.04 and
     // 0.10 J while the boundary takes 0.002 and 0.04 J out of the column. coupling.energy_budget allows

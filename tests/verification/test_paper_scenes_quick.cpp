@@ -103,9 +103,10 @@ double expectedDrop(const io::SummaryJson& s, double primaryDiameter, double par
 // statistics over 0.6-2 s (the pour is over by 0.3 s). The bed heaves with a period of about 0.5 s, so
 // the 1.4 s window's mean is uncertain by about 3 %, and in a column 16 parcels wide the walls carry a
 // few per cent of the weight by friction (tests/verification/test_coupling_fluidization_curve.cpp).
-// Measured: −5.6 % (std 107 Pa) with the flux-reconstructed gas velocity that coupled scenes use, −1.7 %
-// (std 184 Pa) with --set gas.velocity_update=cell_gradient: the face-flux velocity damps the bubbling.
-// The check is 7 %. ≈ 30 s on one core.
+// Measured: −2.4 % (std 176 Pa) with the face-flux velocity that coupled scenes use, HbyA + R(δ)
+// (engine/gas/FluxReconstruction.hpp); −5.6 % (std 107 Pa) with its form before 2026-12, R(F)/ε, which
+// damped the bubbling; −1.7 % (std 184 Pa) with --set gas.velocity_update=cell_gradient.
+// The check is 7 %. ≈ 40 s on one core.
 TEST(PaperScenesQuick, RectBedPressureDropCarriesTheBed) {
     const SceneRun run = runScene("rect_bed",
                                   "--set mesh.size=0.025 --set coarse_graining.scale_factor=6 --set coarse_graining.contact_scaling=l2 --set particles.youngs_modulus=1e6 "
@@ -173,4 +174,61 @@ TEST(PaperScenesQuick, PsriSolidsFluxVoidageRateRemovesThePressureNoise) {
                 100 * (drop / expected - 1));
     EXPECT_NEAR(drop, expected, 0.025 * expected);
     EXPECT_LT(spread, 0.02 * expected);
+}
+
+namespace {
+// Mean of probes.csv column `name` over the rows with t in [from, to].
+double probeMean(const std::filesystem::path& csv, const std::string& name, double from, double to) {
+    std::ifstream in(csv);
+    std::string line;
+    std::getline(in, line);
+    std::stringstream header(line);
+    std::string field;
+    int column = -1;
+    for (int k = 0; std::getline(header, field, ','); ++k)
+        if (field == name) column = k;
+    EXPECT_GE(column, 0) << csv << " has no column " << name;
+    double sum = 0.0;
+    long count = 0;
+    while (std::getline(in, line)) {
+        std::stringstream fields(line);
+        double time = 0.0, value = 0.0;
+        for (int k = 0; std::getline(fields, field, ','); ++k) {
+            if (k == 0) time = std::stod(field);
+            if (k == column) value = std::stod(field);
+        }
+        if (time >= from && time <= to) { sum += value; ++count; }
+    }
+    EXPECT_GT(count, 0) << csv << ": no row in [" << from << ", " << to << "] s";
+    return count > 0 ? sum / count : 0.0;
+}
+} // namespace
+
+// The paper's full bed mass without smoothing: the 33.7 kg of cases/psri_semicircular as 25 593 parcels of
+// 12.8 mm (l = 200, L2) inserted below 2.7 m in 30 mm cells, each parcel 4 % of a cell's volume (the paper's
+// 4.28 mm parcels are 3 % of its 11 mm cells), Gidaspow, the solids-flux voidage rate, 0.6 s with statistics
+// over 0.3-0.6 s: the reduced-resolution study of the case README. Until the gas velocity of coupled runs
+// became HbyA + R(δ) (engine/gas/FluxReconstruction.hpp) the parcels' kinetic energy doubled every 70-100 ms
+// from the start (0.3 J at 0.1 s, 8.7 J at 0.6 s, 3 900 J by 1.3 s, the bed blown out through the outlet),
+// a numerical instability: the gas supplies 35 W. Now it must carry the bed, lose no parcel, and its
+// kinetic energy must stay near its early level: the mean over 0.5-0.6 s within 3 times that over
+// 0.2-0.3 s (measured 1.5; 8 before). ≈ 100 s on one core.
+TEST(PaperScenesQuick, PsriFullMassUnsmoothedBedKeepsItsEnergy) {
+    const SceneRun run = runScene("psri_semicircular",
+                                  "--set mesh.size=0.03 --set coarse_graining.scale_factor=200 --set coarse_graining.contact_scaling=l2 "
+                                  "--set particles.count=25593 --set particles.youngs_modulus=1e6 --set gas.dt=4e-4 "
+                                  "--set gas.pressure_tolerance=1e-8 --set coupling.voidage_rate=solids_flux --set time.end=0.6 "
+                                  "--set output.statistics_from=0.3 --set output.vtk_interval=0 --set output.probe_interval=0.002",
+                                  "psri_full_mass_unsmoothed");
+    expectStable(run);
+    const double expected = psriExpectedDrop(run);
+    const double drop = run.summary.at("pressure").at("total").at("mean_pa").get<double>();
+    const double early = probeMean(run.out / "probes.csv", "kinetic_energy_j", 0.2, 0.3);
+    const double late = probeMean(run.out / "probes.csv", "kinetic_energy_j", 0.5, 0.6);
+    std::printf("psri full mass, unsmoothed: total drop %.1f Pa (std %.1f Pa), %+.2f %% of expected; parcel KE %.3g J "
+                "over 0.2-0.3 s, %.3g J over 0.5-0.6 s (ratio %.2f)\n",
+                drop, run.summary.at("pressure").at("total").at("std_pa").get<double>(), 100 * (drop / expected - 1), early,
+                late, late / early);
+    EXPECT_NEAR(drop, expected, 0.025 * expected);
+    EXPECT_LT(late, 3.0 * early);
 }
