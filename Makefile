@@ -62,8 +62,9 @@ fuzz: deps
 # mesher leaks, a oneTBB header's vptr downcast), each with its reason; cgdem's own code is never
 # suppressed. (CGDEM_SANITIZE=ON gives the same sanitizers in a gcc build.)
 # The psri column on its 11 mm mesh (95 550 cells) takes over ten minutes under ASan; it runs in `make test`.
-# The skewed gas column keeps its Euler, cell-gradient run under ASan; its BDF2 and face-flux twins take the same path.
-SANITIZE_EXCLUDE = PsriFineMesh|GasSkewedColumn.PlugFlowStaysPlugWith(Bdf2|FaceFlux)
+# So does the skewed gas column (550 s for its 400 steps under ASan); the skewed-face path it guards runs
+# under ASan in BadCellShapes (the triangulated prism floors hold skewness vectors).
+SANITIZE_EXCLUDE = PsriFineMesh|GasSkewedColumn
 sanitize: deps
 	$(SANITIZE_CONFIGURE)
 	cmake --build $(SANITIZE_BUILD) -j $(JOBS)

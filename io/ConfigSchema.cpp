@@ -118,7 +118,7 @@ std::vector<SectionSchema> buildSchema() {
              when("type", {"velocity_inlet"})),
          required(key("mass_flow", VT::Float, std::nullopt, nonNegative(), "kg/s", "mass_flow_inlet: gas mass flow.",
                       when("type", {"mass_flow_inlet"}))),
-         key("pressure", VT::Float, 0.0, {}, "Pa", "pressure_outlet: gauge pressure.", when("type", {"pressure_outlet"})),
+         key("pressure", VT::Float, 0.0, {}, "Pa", "pressure_outlet: gauge pressure, static on outflow; on backflow the total pressure of the ambient at rest (p + ½ ρ u_n²).", when("type", {"pressure_outlet"})),
          key("youngs_modulus", VT::Float, std::nullopt, positive(), "Pa",
              "Parcel-wall contact: Young's modulus of the wall material (default: the particles'); "
              "1/Y* = (1 - nu_p^2)/Y_p + (1 - nu_w^2)/Y_w.", solid),
