@@ -8,30 +8,15 @@ axial voidage profiles.
 Each RUN_DIR is a `cgdem run` output (or a `cgdem study` variant folder) holding summary.json and
 probes.csv; the label is the folder name. Writes OUT_DIR/pressure_time.png and voidage_profiles.png.
 """
-import csv
-import json
 import os
 import sys
 
-import matplotlib
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt
-
-
-def load(run):
-    with open(os.path.join(run, "summary.json")) as f:
-        summary = json.load(f)
-    with open(os.path.join(run, "probes.csv")) as f:
-        rows = list(csv.DictReader(f))
-    return summary, rows
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+from study_plots import plt, runs_from_arguments  # noqa: E402  (cases/study_plots.py)
 
 
 def main():
-    if len(sys.argv) < 3:
-        sys.exit(__doc__)
-    out, runs = sys.argv[1], sys.argv[2:]
-    os.makedirs(out, exist_ok=True)
-    data = [(os.path.basename(os.path.normpath(r)), *load(r)) for r in runs]
+    out, data = runs_from_arguments(__doc__)
 
     fig, (top, bottom) = plt.subplots(2, 1, figsize=(6.5, 5.5), sharex=True)
     for label, _, rows in data:

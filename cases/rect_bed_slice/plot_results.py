@@ -8,30 +8,15 @@ Each RUN_DIR is a variant folder of `cgdem study` (or any `cgdem run` output) ho
 probes.csv; the label is the folder name. Writes OUT_DIR/bed_height.png, voidage_profiles.png,
 time_series.png.
 """
-import csv
-import json
 import os
 import sys
 
-import matplotlib
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt
-
-
-def load(run):
-    with open(os.path.join(run, "summary.json")) as f:
-        summary = json.load(f)
-    with open(os.path.join(run, "probes.csv")) as f:
-        rows = list(csv.DictReader(f))
-    return summary, rows
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+from study_plots import plt, runs_from_arguments  # noqa: E402  (cases/study_plots.py)
 
 
 def main():
-    if len(sys.argv) < 3:
-        sys.exit(__doc__)
-    out, runs = sys.argv[1], sys.argv[2:]
-    os.makedirs(out, exist_ok=True)
-    data = [(os.path.basename(os.path.normpath(r)), *load(r)) for r in runs]
+    out, data = runs_from_arguments(__doc__)
 
     fig, ax = plt.subplots(figsize=(5, 3.5))
     for label, s, _ in data:
