@@ -33,17 +33,17 @@ void GasSolver::computeVelocityGradients() {
 
 void GasSolver::computeOldVelocityGradients(const TimeWeights& weights) {
     if (deltas_.skew.empty()) return;
+    // ∇u^n: the first assembleMomentum of the step computed it already (the velocity is still u^n then, with
+    // the same boundary values), so it is copied, not computed again.
+    for (int i = 0; i < 3; ++i) oldVelocityGradients_[i] = velocityGradients_[i];
+    if (weights.oldOld == 0.0) return;
     const mesh::Mesh& m = *mesh_;
     std::vector<double> boundaryValues(m.nBoundaryFaces());
     HessianField hessian;
-    const auto levels = [&](const VectorField& velocity, VectorField* gradients) {
-        for (int i = 0; i < 3; ++i) {
-            for (mesh::Index b = 0; b < m.nBoundaryFaces(); ++b) boundaryValues[b] = state_.boundaryVelocity(b, i);
-            velocityGradient_.compute(velocity.col(i).data(), boundaryValues.data(), gradients[i], hessian);
-        }
-    };
-    levels(state_.velocityOld, oldVelocityGradients_);
-    if (weights.oldOld != 0.0) levels(state_.velocityOldOld, oldOldVelocityGradients_);
+    for (int i = 0; i < 3; ++i) {
+        for (mesh::Index b = 0; b < m.nBoundaryFaces(); ++b) boundaryValues[b] = state_.boundaryVelocity(b, i);
+        velocityGradient_.compute(state_.velocityOldOld.col(i).data(), boundaryValues.data(), oldOldVelocityGradients_[i], hessian);
+    }
 }
 
 void GasSolver::assembleMomentum(double dt, const TimeWeights& weights, GasStepReport& report) {

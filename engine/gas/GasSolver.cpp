@@ -202,9 +202,9 @@ GasStepReport GasSolver::advance(double dt) {
     if (settings_.model == MomentumModel::A) pressureCoefficient_ = state_.voidage;
     else pressureCoefficient_.setOnes();
     updateBoundaryConditions();
-    computeOldVelocityGradients(weights);
     for (int outer = 0; outer < settings_.outerCorrectors; ++outer) {
         assembleMomentum(dt, weights, report);
+        if (outer == 0) computeOldVelocityGradients(weights);
         if (settings_.momentumPredictor) solveMomentum(report);
         for (int corrector = 0; corrector < settings_.correctors; ++corrector) correctPressure(dt, weights, report);
     }

@@ -97,7 +97,7 @@ private:
     void correctPressure(double dt, const TimeWeights& weights, GasStepReport& report);
     void computeVelocityGradients();
     // ∇u of the old time levels, for the skewness part of the old face velocities in ddtCorr (GasPressure.cpp);
-    // only on meshes with skewed faces.
+    // only on meshes with skewed faces. Called after the step's first assembleMomentum, whose ∇u is ∇u^n.
     void computeOldVelocityGradients(const TimeWeights& weights);
     ScalarField computeImbalance(double dt, const TimeWeights& weights) const;
     // d(eps)/dt of cell c over this step: the coupling's solids-flux rate if given, else the time levels'.
