@@ -70,10 +70,9 @@ TEST(GasContinuity, PerStepImbalanceBelow1e8WithChangingVoidage) {
             const RunResult run = runChannel(type, scheme, 15);
             EXPECT_LE(run.worstContinuity, 1e-8) << "type " << static_cast<int>(type) << " scheme " << static_cast<int>(scheme);
             // Cell by cell the imbalance is the pressure solver's residual (tolerance 1e-10 on the 2-norm of b;
-            // this sums |r_c| over the 2 400 tetrahedra, up to √N = 49 times the 2-norm). Measured: 1e-8 at most, except
-            // one step of the BDF2 tetrahedra at 1.6e-7 (with the old face velocities' skewness parts in ddtCorr;
-            // 1.0e-8 without them), whose right-hand side is larger there.
-            EXPECT_LE(run.worstLocalContinuity, 1e-6) << "type " << static_cast<int>(type) << " scheme " << static_cast<int>(scheme);
+            // this sums |r_c| over up to 2 400 cells, up to √N = 49 times the 2-norm). Measured: 2.4e-8 at most
+            // (BDF2 tetrahedra).
+            EXPECT_LE(run.worstLocalContinuity, 1e-7) << "type " << static_cast<int>(type) << " scheme " << static_cast<int>(scheme);
             std::printf("continuity: global %.3g, local %.3g\n", run.worstContinuity, run.worstLocalContinuity);
             EXPECT_TRUE(run.velocity.allFinite());
         }
