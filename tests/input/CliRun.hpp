@@ -4,6 +4,7 @@
 // allocation (`ulimit -v`, so a bad_alloc or an abort instead of swapping), a crash (a signal: the exit
 // code is then 128 + signal, never 1). stdout and stderr are kept apart, because the error line must be
 // on stderr.
+#include "TestFolder.hpp"
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -24,8 +25,6 @@
 namespace cgdem::inputtest {
 
 namespace fs = std::filesystem;
-
-inline const fs::path kTmp = fs::path(CGDEM_TEST_TMP);
 
 struct Limits {
     int seconds = 60;                      // wall-clock bound of one run
@@ -56,8 +55,7 @@ inline std::string shellQuote(const std::string& text) {
 inline Outcome runCgdem(const std::string& arguments, const Limits& limits = {}) {
     // ctest runs the tests of one file as parallel processes: the stderr file is per process and call.
     static int counter = 0;
-    const fs::path errFile = kTmp / ("stderr_" + std::to_string(::getpid()) + "_" + std::to_string(counter++) + ".txt");
-    fs::create_directories(kTmp);
+    const fs::path errFile = cgdem::test::testFolder() / ("stderr_" + std::to_string(::getpid()) + "_" + std::to_string(counter++) + ".txt");
     // SIGXFSZ is ignored so that a file-size limit makes write() fail with EFBIG instead of killing the
     // process (an ignored signal stays ignored across exec). No core files from a crash.
     std::string script = "ulimit -c 0; ulimit -v " + std::to_string(limits.virtualMemoryKiB) + "; ";
@@ -90,7 +88,7 @@ inline Outcome runCgdem(const std::string& arguments, const Limits& limits = {})
 inline void expectRefused(const Outcome& outcome, const std::vector<std::string>& expected, const std::string& what) {
     if (std::getenv("CGDEM_SHOW_MESSAGES")) {
         std::string line = outcome.err.substr(0, outcome.err.find('\n'));
-        const std::string tmp = kTmp.string() + "/";
+        const std::string tmp = cgdem::test::testFolder().string() + "/";
         for (auto at = line.find(tmp); at != std::string::npos; at = line.find(tmp)) line.erase(at, tmp.size());
         std::printf("| %s | %d | `%s` |\n", what.c_str(), outcome.exitCode, line.c_str());
     }
@@ -148,7 +146,7 @@ $EndElements
 )";
 
 inline fs::path makeCase(const std::string& name, const std::string& toml, const std::string& msh = kTetMsh) {
-    const fs::path dir = kTmp / name;
+    const fs::path dir = cgdem::test::testFolder() / name;
     fs::remove_all(dir);
     write(dir / "case.toml", toml);
     if (!msh.empty()) write(dir / "mesh.msh", msh);

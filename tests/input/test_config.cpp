@@ -2,6 +2,7 @@
 // with one stderr line "error: case.toml:<line>: ..." that names the key or section and what was
 // expected, within a memory and time limit. The good config they are all made from passes, so every
 // refusal below is caused by the one thing changed.
+#include "TestFolder.hpp"
 #include "CliRun.hpp"
 
 using namespace cgdem::inputtest;
@@ -160,20 +161,20 @@ TEST(GoodConfig, TheBaseOfTheBatteryPasses) {
 }
 
 TEST(BadConfigFile, MissingFolderOrFileOrCaseToml) {
-    const fs::path none = kTmp / "config_does_not_exist";
+    const fs::path none = cgdem::test::testFolder() / "config_does_not_exist";
     fs::remove_all(none);
     expectRefused(runCgdem("check " + shellQuote(none.string())), {none.string() + ":", "no such file"}, "missing path");
-    const fs::path folder = kTmp / "config_folder_without_toml";
+    const fs::path folder = cgdem::test::testFolder() / "config_folder_without_toml";
     fs::create_directories(folder);
     expectRefused(runCgdem("check " + shellQuote(folder.string())), {folder.string() + ":", "no case.toml"}, "folder");
-    const fs::path tomlFolder = kTmp / "config_toml_is_folder.toml";
+    const fs::path tomlFolder = cgdem::test::testFolder() / "config_toml_is_folder.toml";
     fs::create_directories(tomlFolder);
     expectRefused(runCgdem("check " + shellQuote(tomlFolder.string())), {tomlFolder.string() + ":"}, "case.toml folder");
 }
 
 TEST(BadConfigFile, HugeFileIsRefusedWithoutReadingIt) {
     // A mesh or a log passed by mistake: refused from its size, not slurped (sparse file: no disk used).
-    const fs::path dir = kTmp / "config_huge";
+    const fs::path dir = cgdem::test::testFolder() / "config_huge";
     fs::remove_all(dir);
     fs::create_directories(dir);
     const fs::path file = dir / "case.toml";

@@ -2,6 +2,7 @@
 // one stderr line "error: <file>.msh: ..." naming the section, element or node and what was expected,
 // under a 4 GiB address-space limit (an absurd count must be refused, not allocated) and a time limit.
 // The one-tetrahedron mesh they are made from passes `cgdem check`.
+#include "TestFolder.hpp"
 #include <cstdint>
 #include <cstring>
 
@@ -280,7 +281,7 @@ TEST(FuzzFindings, RefusedBeforeGmshAllocatesForThem) {
     const fs::path data = fs::path(CGDEM_SOURCE_DIR) / "tests/input/data";
     for (const Finding& finding : findings) {
         const fs::path file = data / (std::string(finding.name) + ".msh");
-        expectRefused(runCgdem("mesh " + shellQuote(file.string()) + " --out " + shellQuote((kTmp / "fuzz_out").string()),
+        expectRefused(runCgdem("mesh " + shellQuote(file.string()) + " --out " + shellQuote((cgdem::test::testFolder() / "fuzz_out").string()),
                                {.seconds = 30, .virtualMemoryKiB = 2L << 20}),
                       {"error: " + file.string() + finding.location + ": " + finding.message}, finding.name);
     }

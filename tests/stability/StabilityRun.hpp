@@ -3,6 +3,7 @@
 // every coupling step: every published cell and parcel value finite, the voidage the gas sees inside
 // [min_voidage, 1], the largest parcel speed and kinetic energy, and at the end the parcel balance and the
 // worst per-step gas continuity error. The test then states what its case must satisfy.
+#include "TestFolder.hpp"
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -48,9 +49,9 @@ inline std::string boxGeo(double width, double height) {
            "Physical Volume(\"bed\") = {column[1]};\n";
 }
 
-// Writes CGDEM_TEST_TMP/<name>/case.toml (and box.geo) and returns the folder.
+// Writes cgdem::test::testFolder()/<name>/case.toml (and box.geo) and returns the folder.
 inline fs::path writeCase(const std::string& name, const std::string& toml, double width = 0.04, double height = 0.1) {
-    const fs::path dir = fs::path(CGDEM_TEST_TMP) / name;
+    const fs::path dir = cgdem::test::testFolder() / name;
     fs::remove_all(dir);
     fs::create_directories(dir);
     std::ofstream(dir / "box.geo") << boxGeo(width, height);
@@ -158,7 +159,7 @@ inline Watch runCase(const fs::path& caseOrToml, const std::string& label, const
     return w;
 }
 
-// Loads and runs CGDEM_TEST_TMP/<name>/case.toml (writeCase) to [time] end.
+// Loads and runs cgdem::test::testFolder()/<name>/case.toml (writeCase) to [time] end.
 inline Watch run(const fs::path& dir, const std::vector<std::string>& overrides = {}, const Observer& observe = {}) {
     return runCase(dir / "case.toml", dir.filename().string(), overrides, observe);
 }

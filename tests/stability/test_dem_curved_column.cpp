@@ -10,6 +10,7 @@
 //  - the automatic step was 0.2 Δt_R of the parcel, but an L3 contact is l times stiffer and sqrt(l)
 //    times more damped than a parcel-sized particle's (Jurtz et al. 2020, Eq. 3): 1.8e-4 s where velocity Verlet
 //    is unstable above ~1.5e-5 s.
+#include "TestFolder.hpp"
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -33,7 +34,7 @@ namespace {
 
 // 4 500 parcels of 9.6 mm (l = 150 of 64 µm FCC) at about 25 % solids in the lowest 0.25 m, 3 cm cells.
 fs::path writeColumn(const std::string& name, double end) {
-    const fs::path dir = fs::path(CGDEM_TEST_TMP) / name;
+    const fs::path dir = cgdem::test::testFolder() / name;
     fs::remove_all(dir);
     fs::create_directories(dir);
     fs::copy_file(fs::path(CGDEM_SOURCE_DIR) / "cases/psri_semicircular/psri.geo", dir / "psri.geo");

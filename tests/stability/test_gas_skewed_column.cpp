@@ -9,6 +9,7 @@
 // after 400 steps of 50 µs the layers are √(ν t) ≈ 0.6 mm thick, far inside the first 30 mm cell, so the
 // whole field stays within a tenth of U of the plug (measured 2.9e-4 m/s). Euler and BDF2 (the old-old
 // face velocity has its own skewness part), and both velocity updates (face_flux is the coupled default).
+#include "TestFolder.hpp"
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -32,7 +33,7 @@ namespace fs = std::filesystem;
 constexpr double kInflow = 0.107;   // [m/s] the psri case's superficial velocity
 
 fs::path writeColumn(const std::string& name, const std::string& gasKeys) {
-    const fs::path dir = fs::path(CGDEM_TEST_TMP) / name;
+    const fs::path dir = cgdem::test::testFolder() / name;
     fs::remove_all(dir);
     fs::create_directories(dir);
     fs::copy_file(fs::path(CGDEM_SOURCE_DIR) / "cases" / "psri_semicircular" / "psri.geo", dir / "psri.geo");

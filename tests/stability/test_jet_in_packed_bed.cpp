@@ -9,6 +9,7 @@
 // balance exact, the kinetic energy bounded by what the jet supplies, the gas continuity per step within
 // 1e-8, and the case must be the one it claims: a packed bed at the start and
 // a spout at the end.
+#include "TestFolder.hpp"
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -221,7 +222,7 @@ void observe(const graph::SimulationState& s, JetWatch& j) {
 
 TEST(JetInPackedBed, CentralJetSpoutsThroughThePackedBedAndStaysBounded) {
     tbb::global_control oneThread(tbb::global_control::max_allowed_parallelism, 1);   // the budget is one core
-    const fs::path dir = fs::path(CGDEM_TEST_TMP) / "jet_in_packed_bed";
+    const fs::path dir = cgdem::test::testFolder() / "jet_in_packed_bed";
     fs::remove_all(dir);
     fs::create_directories(dir);
     std::ofstream(dir / "jet.geo") << jetGeo();

@@ -2,6 +2,7 @@
 // test sees that the second part did only N steps); truncated, corrupted and foreign checkpoints (another
 // mesh, another config) are refused with a message naming what differs; SIGINT stops a run cleanly with
 // a loadable checkpoint.
+#include "TestFolder.hpp"
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -38,7 +39,6 @@ using ::testing::HasSubstr;
 namespace {
 using cgdem::test::readWholeFile;
 
-const fs::path kTmp = fs::path(CGDEM_TEST_TMP);
 const char* kOutput = "[output]\nvtk_interval = 0.005\ncheckpoint_interval = 0.004\nstatistics_from = 0.002\n\n"
                       "[[output.probe]]\nname = \"low\"\npoint = [0.01, 0.04, 0.03]\n\n"
                       "[[output.probe]]\nname = \"high\"\npoint = [0.03, 0.01, 0.17]\n\n"
@@ -75,7 +75,7 @@ TEST(Crc32, StandardCheckValue) {
 }
 
 TEST(Checkpoint, RestartContinuesBitwiseIdentically) {
-    const fs::path folder = runtest::writeTestCase(kTmp / "restart", kOutput);
+    const fs::path folder = runtest::writeTestCase(cgdem::test::testFolder() / "restart", kOutput);
     const fs::path whole = folder / "whole", split = folder / "split";
     fs::remove_all(whole);
     fs::remove_all(split);
@@ -105,7 +105,7 @@ TEST(Checkpoint, RestartContinuesBitwiseIdentically) {
 }
 
 TEST(Checkpoint, AlternatesBetweenTwoFiles) {
-    const fs::path folder = runtest::writeTestCase(kTmp / "alternate", kOutput);
+    const fs::path folder = runtest::writeTestCase(cgdem::test::testFolder() / "alternate", kOutput);
     fs::remove_all(folder / "out");
     run(folder, folder / "out", 0.01);
     // Checkpoints at 4 and 8 ms and at the end: a, b, a.
@@ -116,7 +116,7 @@ TEST(Checkpoint, AlternatesBetweenTwoFiles) {
 }
 
 TEST(Checkpoint, TruncatedCorruptedAndForeignFilesAreRefused) {
-    const fs::path folder = runtest::writeTestCase(kTmp / "refuse", kOutput);
+    const fs::path folder = runtest::writeTestCase(cgdem::test::testFolder() / "refuse", kOutput);
     fs::remove_all(folder / "out");
     const io::RunResult result = run(folder, folder / "out", 0.005);
     const std::string good = readWholeFile(result.lastCheckpoint);
@@ -158,7 +158,7 @@ TEST(ChildRun, DISABLED_RunsTheCaseNamedInTheEnvironmentUntilStopped) {
 }
 
 TEST(Checkpoint, SigintStopsARunCleanlyWithALoadableCheckpoint) {
-    const fs::path folder = runtest::writeTestCase(kTmp / "sigint", "[output]\nvtk_interval = 0\n");
+    const fs::path folder = runtest::writeTestCase(cgdem::test::testFolder() / "sigint", "[output]\nvtk_interval = 0\n");
     const fs::path out = folder / "out";
     fs::remove_all(out);
     const std::string env = "CGDEM_TEST_CHILD_CASE=" + folder.string();

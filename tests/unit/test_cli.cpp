@@ -1,5 +1,6 @@
 // The command line on bad input: every case exits 1 with one error line that names the file (and line),
 // key or mesh entity — never a crash, a hang or a silent success.
+#include "TestFolder.hpp"
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -13,7 +14,6 @@ using ::testing::HasSubstr;
 
 namespace {
 
-const std::filesystem::path kTmp = std::filesystem::path(CGDEM_TEST_TMP);
 
 struct Outcome {
     int exitCode = -1;
@@ -79,7 +79,7 @@ std::string replaced(std::string text, const std::string& from, const std::strin
 }
 
 std::filesystem::path makeCase(const std::string& name, const std::string& toml, const std::string& msh) {
-    const auto dir = kTmp / name;
+    const auto dir = cgdem::test::testFolder() / name;
     std::filesystem::remove_all(dir);
     write(dir / "case.toml", toml);
     if (!msh.empty()) write(dir / "mesh.msh", msh);

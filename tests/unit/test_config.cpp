@@ -1,6 +1,7 @@
 // Case config reader: good configs load and round-trip through resolvedToml, defaults fill in from the
 // schema, overrides are validated like the file, and each kind of bad input throws an InputError whose
 // message starts with "file:line:" of the offending node and names the key.
+#include "TestFolder.hpp"
 #include "engine/gas/GasSettings.hpp"
 #include "io/Config.hpp"
 #include "io/ConfigSchema.hpp"
@@ -23,10 +24,7 @@ using namespace cgdem::io;
 namespace {
 
 fs::path scratch() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    fs::path dir = fs::path(CGDEM_TEST_TMP) / info->name();
-    fs::create_directories(dir);
-    return dir;
+    return cgdem::test::testFolder();
 }
 
 fs::path writeFile(const fs::path& dir, const std::string& name, const std::string& content) {

@@ -1,6 +1,7 @@
 // Gas checkpoint/restart through the command line (--restart continues
 // bitwise identically): the pure-CFD duct case run for 2N steps, and for N steps then restarted from the
 // end-of-run checkpoint for N more, must write byte-identical gas snapshots and the same summary figures.
+#include "TestFolder.hpp"
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
@@ -20,13 +21,11 @@ namespace {
 using cgdem::test::runCgdem;
 using cgdem::test::readWholeFile;
 
-const fs::path kTmp = fs::path(CGDEM_TEST_TMP);
 
 } // namespace
 
 TEST(GasRestart, DuctContinuesBitwiseIdentically) {
-    fs::create_directories(kTmp);
-    const fs::path whole = kTmp / "gas_whole", split = kTmp / "gas_split";
+    const fs::path whole = cgdem::test::testFolder() / "gas_whole", split = cgdem::test::testFolder() / "gas_split";
     fs::remove_all(whole);
     fs::remove_all(split);
     // 4 mm cells (1250 hexahedra), dt = 5 ms: 8 steps in all, a snapshot every 2 steps.
@@ -56,8 +55,7 @@ TEST(GasRestart, DuctContinuesBitwiseIdentically) {
 // momentum step reads are checkpointed, so the continuation is bitwise identical; the gas snapshots carry
 // the three turbulence arrays (and the laminar ones above do not).
 TEST(GasRestart, TurbulentDuctContinuesBitwiseIdentically) {
-    fs::create_directories(kTmp);
-    const fs::path whole = kTmp / "turbulent_whole", split = kTmp / "turbulent_split";
+    const fs::path whole = cgdem::test::testFolder() / "turbulent_whole", split = cgdem::test::testFolder() / "turbulent_split";
     fs::remove_all(whole);
     fs::remove_all(split);
     // 1 m/s in the 20 mm duct: Re = 1300; inlet intensity 10 % and l = 1.4 mm give mu_t = 6 mu at the inlet.
@@ -85,24 +83,23 @@ TEST(GasRestart, TurbulentDuctContinuesBitwiseIdentically) {
 }
 
 TEST(GasRestart, TurbulentDuctDoesNotDependOnTheThreadCount) {
-    fs::create_directories(kTmp);
     const std::string common = std::string(CGDEM_SOURCE_DIR) + "/cases/duct --set mesh.size=0.004 "
                                "--set output.vtk_interval=0.002 --set gas.dt=0.001 --set boundary.inlet.normal_velocity=1.0 "
                                "--set gas.turbulence=realizable_k_epsilon --end 0.004";
     std::string log;
     for (int threads : {1, 2}) {
-        const fs::path out = kTmp / ("turbulent_threads" + std::to_string(threads));
+        const fs::path out = cgdem::test::testFolder() / ("turbulent_threads" + std::to_string(threads));
         fs::remove_all(out);
         ASSERT_EQ(runCgdem("run " + common + " --threads " + std::to_string(threads) + " --out " + out.string(), log), 0) << log;
     }
-    const std::string one = readWholeFile(kTmp / "turbulent_threads1" / "gas_000002.vtu");
+    const std::string one = readWholeFile(cgdem::test::testFolder() / "turbulent_threads1" / "gas_000002.vtu");
     ASSERT_FALSE(one.empty()) << log;
     EXPECT_NE(one.find("Name=\"turbulent_viscosity\""), std::string::npos);
-    EXPECT_EQ(one, readWholeFile(kTmp / "turbulent_threads2" / "gas_000002.vtu"));
+    EXPECT_EQ(one, readWholeFile(cgdem::test::testFolder() / "turbulent_threads2" / "gas_000002.vtu"));
 }
 
 TEST(GasRestart, LaminarSnapshotsCarryNoTurbulenceArrays) {
-    const fs::path out = kTmp / "laminar_only";
+    const fs::path out = cgdem::test::testFolder() / "laminar_only";
     fs::remove_all(out);
     std::string log;
     ASSERT_EQ(runCgdem("run " + std::string(CGDEM_SOURCE_DIR) + "/cases/duct --set mesh.size=0.004 --set output.vtk_interval=0.005 "

@@ -1,6 +1,7 @@
 // Reading gmsh meshes into RawMesh: the case geometries, .msh round trips through gmsh's own writer in
 // every supported format, a mixed-element mesh, and bad files that must be refused with a message that
 // starts with the file and names the entity.
+#include "TestFolder.hpp"
 #include <gmsh.h>
 #include <gtest/gtest.h>
 
@@ -29,9 +30,7 @@ const fs::path rectBed = sourceDir / "cases/rect_bed/rect_bed.geo";
 const fs::path psri = sourceDir / "cases/psri_semicircular/psri.geo";
 
 fs::path scratch() {
-    const fs::path dir = CGDEM_TEST_TMP;
-    fs::create_directories(dir);
-    return dir;
+    return cgdem::test::testFolder();
 }
 
 fs::path writeFile(const std::string& name, const std::string& text) {

@@ -1,6 +1,7 @@
 // Probes and statistics: h_p of known parcel arrangements is exact (Jurtz Eq. 7); probes.csv and
 // summary.json agree with values recomputed from the VTK files the same run wrote (read back with VTK's
 // XML readers); a probe outside the mesh is refused by name.
+#include "TestFolder.hpp"
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -33,7 +34,6 @@ using ::testing::HasSubstr;
 
 namespace {
 
-const fs::path kTmp = fs::path(CGDEM_TEST_TMP);
 
 struct Csv {
     std::vector<std::string> header;
@@ -105,7 +105,7 @@ TEST(KineticEnergy, SumOfHalfMassTimesSpeedSquared) {
 }
 
 TEST(Probes, CsvAndSummaryAgreeWithTheWrittenVtkFiles) {
-    const fs::path folder = runtest::writeTestCase(kTmp / "agree",
+    const fs::path folder = runtest::writeTestCase(cgdem::test::testFolder() / "agree",
         "[output]\nvtk_interval = 0.001\nstatistics_from = 0.008\n\n"
         "[[output.probe]]\nname = \"low\"\npoint = [0.01, 0.04, 0.03]\n\n"
         "[[output.probe]]\nname = \"high\"\npoint = [0.03, 0.01, 0.17]\n\n"
@@ -114,7 +114,7 @@ TEST(Probes, CsvAndSummaryAgreeWithTheWrittenVtkFiles) {
     const auto registry = runtest::testRegistry();
     io::RunOptions options;
     options.quiet = true;
-    options.outDir = kTmp / "agree" / "out";
+    options.outDir = cgdem::test::testFolder() / "agree" / "out";
     options.registry = &registry;
     fs::remove_all(options.outDir);
     io::runCase(params, options);
@@ -227,7 +227,7 @@ TEST(Probes, CsvAndSummaryAgreeWithTheWrittenVtkFiles) {
 }
 
 TEST(Probes, ProbeIntervalThinsTheRows) {
-    const fs::path folder = runtest::writeTestCase(kTmp / "interval", "[output]\nvtk_interval = 0\nprobe_interval = 0.005\n");
+    const fs::path folder = runtest::writeTestCase(cgdem::test::testFolder() / "interval", "[output]\nvtk_interval = 0\nprobe_interval = 0.005\n");
     const auto registry = runtest::testRegistry();
     io::RunOptions options;
     options.quiet = true;
@@ -240,7 +240,7 @@ TEST(Probes, ProbeIntervalThinsTheRows) {
 }
 
 TEST(Probes, ProbeOutsideTheMeshIsRefusedByName) {
-    const fs::path folder = runtest::writeTestCase(kTmp / "outside",
+    const fs::path folder = runtest::writeTestCase(cgdem::test::testFolder() / "outside",
         "[[output.probe]]\nname = \"tap7\"\npoint = [0.02, 0.02, 0.5]\n");
     const auto registry = runtest::testRegistry();
     io::RunOptions options;

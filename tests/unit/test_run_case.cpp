@@ -1,6 +1,7 @@
 // `cgdem run` end to end on a tiny pure-DEM scene: the output folder holds what the README promises, the
 // VTK files read back with the counts summary.json reports, the resolved config reloads to the same
 // parameters, and the real scene holds only the effects it calls for.
+#include "TestFolder.hpp"
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -36,10 +37,9 @@ using ::testing::HasSubstr;
 
 namespace {
 
-const std::filesystem::path kTmp = std::filesystem::path(CGDEM_TEST_TMP);
 
 std::filesystem::path writeTinyCase() {
-    const auto dir = kTmp / "tiny";
+    const auto dir = cgdem::test::testFolder() / "tiny";
     std::filesystem::create_directories(dir);
     std::ofstream(dir / "case.toml") << R"([case]
 name = "tiny"

@@ -1,6 +1,7 @@
 // `cgdem study`: the cartesian product of --vary values, one row per variant with cost and errors against
 // the reference recomputed here from each variant's summary.json, a failed variant as a row with its
 // error, the PNG plot; variants as child processes, one of them failing.
+#include "TestFolder.hpp"
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -26,7 +27,6 @@ using ::testing::HasSubstr;
 namespace {
 using cgdem::test::readWholeFile;
 
-const fs::path kTmp = fs::path(CGDEM_TEST_TMP);
 
 // study.csv rows as maps column -> text (no quoted commas in these tests except the status column).
 std::vector<std::map<std::string, std::string>> readStudy(const fs::path& path) {
@@ -75,7 +75,7 @@ TEST(Study, VaryParsingAndCartesianProduct) {
 }
 
 TEST(Study, TableErrorsAndPlotFromTheVariantsSummaries) {
-    const fs::path folder = runtest::writeTestCase(kTmp / "library",
+    const fs::path folder = runtest::writeTestCase(cgdem::test::testFolder() / "library",
         "[output]\nvtk_interval = 0\n\n[[output.probe]]\nname = \"low\"\npoint = [0.01, 0.04, 0.03]\n\n"
         "[[output.probe]]\nname = \"high\"\npoint = [0.03, 0.01, 0.17]\n\n"
         "[[output.pressure_drop]]\nname = \"bed\"\nfrom = \"low\"\nto = \"high\"\n");
@@ -173,7 +173,7 @@ TEST(Study, ChildProcessVariantsWithAFailedOne) {
     // The child-process runner with a stand-in executable (this build's `cgdem run` cannot yet run a
     // scene: no effect publishes a time step): it checks the command line it is given, writes a summary
     // whose bed height is the varied value, and fails like `cgdem run` on bad input for restitution 1.5.
-    const fs::path folder = kTmp / "child";
+    const fs::path folder = cgdem::test::testFolder() / "child";
     fs::remove_all(folder);
     fs::create_directories(folder);
     const fs::path fake = folder / "fake_cgdem.sh";

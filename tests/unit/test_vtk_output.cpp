@@ -1,5 +1,6 @@
 // Output for ParaView and machines: .vtu/.vtp written and read back through VTK's own readers, node order
 // proven by VTK's cell volumes, the case.pvd series, atomic writes that fail loudly, summary.json.
+#include "TestFolder.hpp"
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -48,7 +49,7 @@ using namespace cgdem::io;
 namespace {
 
 fs::path scratch(const std::string& name) {
-    const fs::path folder = fs::path(CGDEM_TEST_TMP) / name;
+    const fs::path folder = cgdem::test::testFolder() / name;
     fs::remove_all(folder);
     fs::create_directories(folder);
     return folder;

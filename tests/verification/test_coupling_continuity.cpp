@@ -5,6 +5,7 @@
 // (boundary flux plus the displaced volume V |dε/dt|) is what summary.json reports as
 // conservation.gas_mass_imbalance_rel. And the drag momentum the gas is charged against what the parcels
 // receive, for the concurrent and the sequential coupling scheme.
+#include "TestFolder.hpp"
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -19,7 +20,7 @@ using namespace cgdem;
 
 namespace {
 std::filesystem::path writeCase(const std::string& name, const std::string& inlet, const std::string& coupling) {
-    const auto folder = std::filesystem::path(CGDEM_TEST_TMP) / name;
+    const auto folder = cgdem::test::testFolder() / name;
     std::filesystem::create_directories(folder);
     std::ofstream(folder / "case.toml") << "[mesh]\nfile = \"" << CGDEM_SOURCE_DIR << "/cases/demo/demo.geo\"\n"
         << "size = 0.01\nelements = \"hex\"\n\n"
@@ -61,7 +62,7 @@ TEST(CouplingContinuity, SequentialSchemeChargesTheGasWhatTheParcelsReceive) {
     double mismatch[2] = {0.0, 0.0};
     const char* schemes[2] = {"concurrent", "sequential"};
     for (int s = 0; s < 2; ++s) {
-        const auto folder = std::filesystem::path(CGDEM_TEST_TMP) / (std::string("scheme_") + schemes[s]);
+        const auto folder = cgdem::test::testFolder() / (std::string("scheme_") + schemes[s]);
         std::filesystem::create_directories(folder);
         std::ofstream(folder / "case.toml")
             << "[mesh]\nfile = \"" << CGDEM_SOURCE_DIR << "/cases/demo/demo.geo\"\nsize = 0.01\nelements = \"hex\"\n\n"

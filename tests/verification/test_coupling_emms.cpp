@@ -1,6 +1,7 @@
 // EMMS corrections (Yang et al. 2003; Zhang et al. 2010): spot values of the published fits to 1e-3
 // relative, clipping to (0, 1], user power-law band tables from the config, CSV tables, and the written
 // H_d table.
+#include "TestFolder.hpp"
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -23,7 +24,7 @@ double halfLastDigit(double value) { return 0.5 * std::pow(10.0, std::floor(std:
 
 std::unique_ptr<EmmsCorrection> make(const std::string& name, CouplingParams p = {}) {
     p.dragCorrection = name;
-    return makeEmmsCorrection(p, CGDEM_TEST_TMP);
+    return makeEmmsCorrection(p, cgdem::test::testFolder());
 }
 } // namespace
 
@@ -64,8 +65,8 @@ TEST(Emms, UserBandsFromTheConfigReproduceZhang) {
 }
 
 TEST(Emms, CsvTableInterpolatesBilinearAndClips) {
-    std::filesystem::create_directories(CGDEM_TEST_TMP);
-    const auto file = std::filesystem::path(CGDEM_TEST_TMP) / "hd.csv";
+    std::filesystem::create_directories(cgdem::test::testFolder());
+    const auto file = cgdem::test::testFolder() / "hd.csv";
     // H = 0.1 + eps_index * 0.2 + re_index * 0.1 on a 2 x 2 grid.
     std::ofstream(file) << "voidage,reynolds,H_d\n0.7,1,0.1\n0.7,11,0.2\n0.9,1,0.3\n0.9,11,0.4\n";
     CouplingParams p;

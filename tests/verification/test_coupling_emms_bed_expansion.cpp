@@ -24,6 +24,7 @@
 // parcels carried 99 % of its weight (Σ (drag + pressure force)_z / Σ m g, averaged per step): at that step
 // the gas side and the parcel side disagree on the pressure force in this pulsing bed. Not explained yet;
 // the semi-implicit exchange's lag K (u^{n+1} − u^n), which correlates with the pulsation, is the suspect.
+#include "TestFolder.hpp"
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -56,7 +57,7 @@ double homogeneousVoidage(const std::string& correction) {
     if (correction != "none") {
         CouplingParams p;
         p.dragCorrection = correction;
-        emms = coupling::makeEmmsCorrection(p, CGDEM_TEST_TMP);
+        emms = coupling::makeEmmsCorrection(p, cgdem::test::testFolder());
     }
     const double weight = (kParticleDensity - kGasDensity) * kGravity;
     for (double eps = 0.45; eps < 0.999; eps += 1e-4) {
@@ -75,7 +76,7 @@ struct ColumnRun {
 };
 
 ColumnRun runColumn(const std::string& correction) {
-    const auto dir = std::filesystem::path(CGDEM_TEST_TMP) / ("fcc_" + correction);
+    const auto dir = cgdem::test::testFolder() / ("fcc_" + correction);
     std::filesystem::remove_all(dir);
     std::filesystem::create_directories(dir);
     std::ofstream(dir / "column.geo") << stability::boxGeo(kWidth, kHeight);

@@ -6,6 +6,7 @@
 // the plateau mean ΔP within 5 % (the window's statistical uncertainty; see below) of the buoyancy-corrected
 // bed weight per area. Runs in ≈ 30–45 s on one
 // core. The full curve (nine levels, longer windows) is tests/bench/bench_fluidization_curve.
+#include "TestFolder.hpp"
 #include <gtest/gtest.h>
 
 #include <tbb/global_control.h>
@@ -17,7 +18,7 @@ using namespace cgdem;
 TEST(CouplingFluidizationCurve, MinimumFluidizationAndPlateau) {
     tbb::global_control oneThread(tbb::global_control::max_allowed_parallelism, 1);   // the budget is one core
     coupling::test::FluidizationSpec spec;
-    spec.folder = std::filesystem::path(CGDEM_TEST_TMP) / "column";
+    spec.folder = cgdem::test::testFolder() / "column";
     spec.sourceDir = CGDEM_SOURCE_DIR;
     spec.parcels = 5100;                  // 66 mm of packed bed in an 80 × 80 mm column (8 × 8 × 20 cells)
     spec.width = 0.08;

@@ -9,6 +9,7 @@
 //   all binary float64, so a byte comparison is a bitwise one) and the final checkpoints (which also hold
 //   the face fluxes and every time level) are byte for byte the same.
 //   Threads: 1 and 2 threads, and two cold starts, give byte-identical snapshots and checkpoints.
+#include "TestFolder.hpp"
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
@@ -37,7 +38,6 @@ namespace {
 using cgdem::test::runCgdem;
 using cgdem::test::readWholeFile;
 
-const fs::path kTmp = fs::path(CGDEM_TEST_TMP);
 constexpr double kGasDt = 5e-4;   // [s]
 constexpr long kHalfSteps = 100;   // N
 constexpr double kEnd = 2 * kHalfSteps * kGasDt;
@@ -105,7 +105,7 @@ void expectSameResults(const fs::path& a, const fs::path& b, const fs::path& che
 } // namespace
 
 TEST(CouplingRestart, ContinuesBitwiseIdentically) {
-    const fs::path folder = writeCase(kTmp / "restart");
+    const fs::path folder = writeCase(cgdem::test::testFolder() / "restart");
     const fs::path whole = folder / "whole", split = folder / "split";
     const io::RunResult a = run(folder, whole, kEnd, 2);
     ASSERT_EQ(a.steps, 2 * kHalfSteps);
@@ -149,7 +149,7 @@ TEST(CouplingRestart, ContinuesBitwiseIdentically) {
 }
 
 TEST(CouplingRestart, ThreadCountAndColdStartsGiveIdenticalResults) {
-    const fs::path folder = writeCase(kTmp / "threads");
+    const fs::path folder = writeCase(cgdem::test::testFolder() / "threads");
     const double end = 0.5 * kEnd;
     const io::RunResult one = run(folder, folder / "threads1", end, 1);
     const io::RunResult two = run(folder, folder / "threads2", end, 2);
@@ -163,11 +163,10 @@ TEST(CouplingRestart, ThreadCountAndColdStartsGiveIdenticalResults) {
 TEST(CouplingRestart, DemoBedGivesIdenticalResultsOnOneAndTwoThreads) {
     // The demo bubbling bed (3000 parcels, 4000 cells: several blocks of every parallel loop and
     // deterministic sum) through `cgdem run --threads`, 30 gas steps of the pour.
-    fs::create_directories(kTmp);
     const std::string demo = std::string(CGDEM_SOURCE_DIR) + "/cases/demo --quiet --end 0.015 --set output.vtk_interval=0.0075";
     std::vector<fs::path> outs;
     for (const int threads : {1, 2}) {
-        const fs::path out = kTmp / ("demo_threads" + std::to_string(threads));
+        const fs::path out = cgdem::test::testFolder() / ("demo_threads" + std::to_string(threads));
         fs::remove_all(out);
         std::string log;
         ASSERT_EQ(runCgdem("run " + demo + " --threads " + std::to_string(threads) + " --out " + out.string(), log), 0) << log;
@@ -179,7 +178,7 @@ TEST(CouplingRestart, DemoBedGivesIdenticalResultsOnOneAndTwoThreads) {
 }
 
 TEST(CouplingRestart, TruncatedOrForeignCouplingSectionIsRefused) {
-    const fs::path folder = writeCase(kTmp / "refuse");
+    const fs::path folder = writeCase(cgdem::test::testFolder() / "refuse");
     const CaseParams params = io::loadConfig(folder);
     graph::Simulation simulation(params, io::loadCaseMesh(params));
     coupling::CouplingSystem* system = simulation.state().find<coupling::CouplingSystem>();

@@ -1,6 +1,7 @@
 // The coupled scene: with [gas] and [particles] the coupling nodes exist (smoothing and EMMS only when
 // asked for), the graph orders them after both branches, and a short bubbling-bed run stays finite with
 // the gas seeing the parcels' voidage and the parcels carrying a drag force.
+#include "TestFolder.hpp"
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -16,7 +17,7 @@ using namespace cgdem;
 
 namespace {
 std::filesystem::path writeCase(const std::string& name, const std::string& coupling) {
-    const auto folder = std::filesystem::path(CGDEM_TEST_TMP) / name;
+    const auto folder = cgdem::test::testFolder() / name;
     std::filesystem::create_directories(folder);
     std::ofstream(folder / "case.toml") << "[mesh]\nfile = \"" << CGDEM_SOURCE_DIR << "/cases/demo/demo.geo\"\n"
         << "size = 0.01\nelements = \"hex\"\n\n"

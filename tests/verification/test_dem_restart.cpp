@@ -3,6 +3,7 @@
 // computed only the second half. The case exercises every piece of carried state: parcels pouring onto
 // walls (wall history slots), friction (tangential springs), EPSD rolling resistance (rolling springs),
 // spatial sorting between rebuilds, restitution < 1.
+#include "TestFolder.hpp"
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -31,7 +32,6 @@ namespace fs = std::filesystem;
 namespace {
 using cgdem::test::readWholeFile;
 
-const fs::path kTmp = fs::path(CGDEM_TEST_TMP);
 constexpr double kEnd = 0.2;   // 200 coupling steps of 1 ms (pure DEM pacing step): the pour has landed at the half
 
 // 600 parcels of 4 mm poured into the demo box (50 x 50 x 200 mm, 25 mm hexahedra), all boundaries solid.
@@ -60,7 +60,7 @@ io::RunResult run(const fs::path& folder, const fs::path& out, double end, const
 } // namespace
 
 TEST(DemRestart, ContinuesBitwiseIdentically) {
-    const fs::path folder = writeCase(kTmp / "restart");
+    const fs::path folder = writeCase(cgdem::test::testFolder() / "restart");
     const fs::path whole = folder / "whole", split = folder / "split";
     fs::remove_all(whole);
     fs::remove_all(split);
@@ -98,7 +98,7 @@ TEST(DemRestart, ContinuesBitwiseIdentically) {
 TEST(DemRestart, CheckpointCarriesContactHistory) {
     // The state at the checkpoint has what the section must carry: tangential and rolling springs between
     // parcels and at walls. Restoring it into a fresh state and saving again gives the same bytes.
-    const fs::path folder = writeCase(kTmp / "history");
+    const fs::path folder = writeCase(cgdem::test::testFolder() / "history");
     fs::remove_all(folder / "out");
     const io::RunResult result = run(folder, folder / "out", 0.5 * kEnd);
     const CaseParams params = io::loadConfig(folder);
@@ -131,7 +131,7 @@ TEST(DemRestart, CheckpointCarriesContactHistory) {
 }
 
 TEST(DemRestart, TruncatedOrUnbalancedSectionsAreRefused) {
-    const fs::path folder = writeCase(kTmp / "refuse");
+    const fs::path folder = writeCase(cgdem::test::testFolder() / "refuse");
     const CaseParams params = io::loadConfig(folder);
     graph::Simulation simulation(params, io::loadCaseMesh(params));
     dem::DemSystem& dem = *simulation.state().find<dem::DemSystem>();

@@ -1,6 +1,7 @@
 // The pure-DEM settling case cases/settle_rect_bed at CI size (issue 3): the paper's glass
 // at l = 3 poured into the rect_bed column settles with no parcel lost and a bed voidage in the range of a
 // random packing; and the bed-voidage measure itself is exact on a lattice whose voidage is known.
+#include "TestFolder.hpp"
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -60,7 +61,7 @@ io::SummaryJson runSettle(const fs::path& out, const std::vector<std::string>& o
 
 TEST(SettleRectBed, SmallBedSettlesWithNoParcelLostAndARandomPackingVoidage) {
     // 2 700 parcels (72 900 primary particles at l = 3): about three parcel layers over the 150 x 150 mm floor.
-    const fs::path out = fs::path(CGDEM_TEST_TMP) / "settle";
+    const fs::path out = cgdem::test::testFolder() / "settle";
     const auto summary = runSettle(out, {"particles.count=72900", "particles.fill=box [0, 0, 0] [0.15, 0.15, 0.025]",
                                          "time.end=0.3", "output.vtk_interval=0.15"});
     EXPECT_EQ(summary.at("parcels").get<long>(), 2700);
@@ -87,7 +88,7 @@ TEST(SettleRectBed, LogNormalBedSettlesWithItsSauterMeanAndTheStepOfItsSmallestP
     const std::vector<std::string> overrides{"particles.count=72900", "particles.fill=box [0, 0, 0] [0.15, 0.15, 0.03]",
                                              "particles.size_distribution=log_normal", "particles.geometric_std=1.3",
                                              "time.end=0.3", "output.vtk_interval=0"};
-    const auto summary = runSettle(fs::path(CGDEM_TEST_TMP) / "settle_log_normal", overrides);
+    const auto summary = runSettle(cgdem::test::testFolder() / "settle_log_normal", overrides);
     const CaseParams params = io::loadConfig(fs::path(CGDEM_SOURCE_DIR) / "cases/settle_rect_bed", overrides);
     EXPECT_EQ(summary.at("parcels").get<long>(), 2700);
     EXPECT_EQ(summary.at("conservation.parcels_lost").get<long>(), 0);
@@ -130,7 +131,7 @@ CaseParams classesCase(const std::string& name, const std::string& table, const 
             "file = \"" + (fs::path(CGDEM_SOURCE_DIR) / "cases/rect_bed/rect_bed.geo").string() + "\"");
     replace("diameter = 1.52e-3\n", "size_distribution = \"classes\"\n");
     text += "\n" + table;
-    const fs::path dir = fs::path(CGDEM_TEST_TMP) / name;
+    const fs::path dir = cgdem::test::testFolder() / name;
     fs::create_directories(dir);
     std::ofstream(dir / "case.toml") << text;
     return io::loadConfig(dir, overrides);
@@ -158,7 +159,7 @@ TEST(SettleRectBed, SizeClassBedCarriesTheTableSauterMeanAndTheStepOfItsSmallest
                                           "[[particles.size_class]]\ndiameter = 2.0e-3\nfraction = 0.25\n",
                                           {"particles.count=72900", "particles.fill=box [0, 0, 0] [0.15, 0.15, 0.03]",
                                            "time.end=0.3", "output.vtk_interval=0"});
-    const auto summary = runParams(params, fs::path(CGDEM_TEST_TMP) / "settle_classes");
+    const auto summary = runParams(params, cgdem::test::testFolder() / "settle_classes");
     EXPECT_EQ(summary.at("parcels").get<long>(), 2700);
     EXPECT_EQ(summary.at("conservation.parcels_lost").get<long>(), 0);
     const double tableSauter = 1.0 / (0.25 / 1.0e-3 + 0.5 / 1.52e-3 + 0.25 / 2.0e-3);
@@ -186,7 +187,7 @@ TEST(SettleRectBed, SizeClassesOfTheirOwnScaleFactorHoldTheirPrimariesInEqualPar
                                           "[[particles.size_class]]\ndiameter = 2.0e-3\nfraction = 0.7\n",
                                           {"particles.count=291600", "particles.fill=box [0, 0, 0] [0.15, 0.15, 0.1]",
                                            "time.end=0.3", "output.vtk_interval=0"});
-    const auto summary = runParams(params, fs::path(CGDEM_TEST_TMP) / "settle_own_l");
+    const auto summary = runParams(params, cgdem::test::testFolder() / "settle_own_l");
     const double fines = 0.3 / 1.0, coarse = 0.7 / 8.0;   // number weights f / d³ (mm)
     const double nFines = fines / (fines + coarse), nCoarse = coarse / (fines + coarse);
     const long expectedParcels = std::lround(291600 * (nFines / 216.0 + nCoarse / 27.0));

@@ -14,6 +14,7 @@
 // cell layer (summary.json voidage_profile, whose bins are the mesh's layers), so the second term is the
 // bed below the lower tap (7 % of W/A with 25 mm cells). Wall friction and the window's finite length are
 // what remains; the tolerance is stated per scene.
+#include "TestFolder.hpp"
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -40,7 +41,7 @@ struct SceneRun {
 
 // `runName` names the output folder: ctest runs the tests of this file in parallel.
 SceneRun runScene(const std::string& caseName, const std::string& overrides, const std::string& runName = "") {
-    const auto out = std::filesystem::path(CGDEM_TEST_TMP) / (runName.empty() ? caseName : runName);
+    const auto out = cgdem::test::testFolder() / (runName.empty() ? caseName : runName);
     std::filesystem::remove_all(out);
     std::string log;
     const int code = runCgdem("run " + std::string(CGDEM_SOURCE_DIR) + "/cases/" + caseName + " --threads 1 --quiet --out " +
