@@ -478,6 +478,7 @@ GasParams readGas(Section& section) {
     gas.velocityRelaxation = section.take<double>("velocity_relaxation");
     gas.pressureRelaxation = section.take<double>("pressure_relaxation");
     gas.pressureTolerance = section.take<double>("pressure_tolerance");
+    gas.pressureReduction = section.take<double>("pressure_reduction");
     gas.pressurePreconditioner = section.take<std::string>("pressure_preconditioner");
     section.expectAllTaken();
     return gas;
@@ -748,7 +749,8 @@ Values gasValues(const GasParams& gas) {
             {"outer_correctors", static_cast<long long>(gas.outerCorrectors)},
             {"non_orthogonal_correctors", static_cast<long long>(gas.nonOrthogonalCorrectors)},
             {"velocity_relaxation", gas.velocityRelaxation}, {"pressure_relaxation", gas.pressureRelaxation},
-            {"pressure_tolerance", gas.pressureTolerance}, {"pressure_preconditioner", gas.pressurePreconditioner}};
+            {"pressure_tolerance", gas.pressureTolerance}, {"pressure_reduction", gas.pressureReduction},
+            {"pressure_preconditioner", gas.pressurePreconditioner}};
 }
 
 Values particleValues(const ParticleParams& particles) {

@@ -1,5 +1,6 @@
 #include "engine/gas/ConjugateGradient.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "engine/gas/DeterministicSum.hpp"
@@ -16,7 +17,8 @@ SolveResult solveConjugateGradient(const CellMatrix& matrix, const ScalarField& 
     const double norm = residualScale(matrix, rhs, x);
     double residual = std::sqrt(dot(r, r)) / norm;
     result.initialResidual = residual;
-    if (residual <= control.tolerance) {
+    const double target = std::max(control.tolerance, control.reduction * residual);
+    if (residual <= target) {
         result.finalResidual = residual;
         result.converged = true;
         return result;
@@ -35,7 +37,7 @@ SolveResult solveConjugateGradient(const CellMatrix& matrix, const ScalarField& 
         });
         result.iterations = it;
         residual = std::sqrt(dot(r, r)) / norm;
-        if (residual <= control.tolerance) {
+        if (residual <= target) {
             result.converged = true;
             break;
         }

@@ -28,7 +28,7 @@
 
 namespace cgdem::gas {
 
-void GasSolver::correctPressure(double dt, const TimeWeights& weights, GasStepReport& report) {
+void GasSolver::correctPressure(double dt, const TimeWeights& weights, bool finalCorrector, GasStepReport& report) {
     const mesh::Mesh& m = *mesh_;
     const mesh::Index nCells = m.nCells(), nInternal = m.nInternalFaces, nBoundary = m.nBoundaryFaces();
     const double rho = settings_.density;
@@ -158,7 +158,7 @@ void GasSolver::correctPressure(double dt, const TimeWeights& weights, GasStepRe
     // that they balance exactly.
     std::vector<double> nonOrthogonalPart(m.nFaces(), 0.0);
     const ScalarField previousPressure = state_.pressure;
-    for (int nonOrthogonal = 0; nonOrthogonal <= settings_.nonOrthogonalCorrectors; ++nonOrthogonal) {
+    for (int nonOrthogonal = 0; nonOrthogonal <= nonOrthogonalCorrectors_; ++nonOrthogonal) {
         updateFluxBoundaryPressure();
         pressureGradient_.compute(state_.pressure.data(), boundaryPressure_.data(), pressureGradientValues_, pressureHessian_);
         parallelFor(m.nFaces(), [&](std::int64_t f) {
@@ -182,14 +182,19 @@ void GasSolver::correctPressure(double dt, const TimeWeights& weights, GasStepRe
             }
             rhs[c] = sum;
         });
+        // Only the step's last solve must reach the tolerance: the fluxes of the others are replaced by the next
+        // solve's (OpenFOAM's relTol and pFinal). On the Goldschmidt-size bench (tests/bench/bench_coupled_bed.cpp)
+        // a step's pressure iterations went from 115 to 64 at the default reduction (GasSettings.hpp).
+        SolverControl control = settings_.pressureSolver;
+        if (!(finalCorrector && nonOrthogonal == nonOrthogonalCorrectors_)) control.reduction = settings_.pressureReduction;
         const SolveResult result = solveConjugateGradient(pressureEquation_, rhs, state_.pressure, *preconditioner,
-                                                          settings_.pressureSolver);
+                                                          control);
         report.pressureIterations += result.iterations;
         ++report.pressureSolves;
         report.pressureResidual = result.initialResidual;
         report.pressureFinalResidual = result.finalResidual;
         report.converged = report.converged && result.converged;
-        if (nonOrthogonal < settings_.nonOrthogonalCorrectors) continue;
+        if (nonOrthogonal < nonOrthogonalCorrectors_) continue;
         // Conservative fluxes with exactly the gradient the right-hand side used.
         parallelFor(m.nFaces(), [&](std::int64_t f) {
             const mesh::Index owner = m.owner[f];

@@ -34,6 +34,7 @@ GasSettings GasSettings::fromParams(const GasParams& params, const Vector3& grav
     settings.velocityRelaxation = params.velocityRelaxation;
     settings.pressureRelaxation = params.pressureRelaxation;
     settings.pressureSolver.tolerance = params.pressureTolerance;
+    settings.pressureReduction = params.pressureReduction;
     settings.pressurePreconditioner = params.pressurePreconditioner == "jacobi" ? PressurePreconditioner::Jacobi
                                       : params.pressurePreconditioner == "incomplete_cholesky"
                                           ? PressurePreconditioner::BlockIncompleteCholesky

@@ -61,6 +61,13 @@ struct GasSettings {
     GradientChoice gradient = GradientChoice::Auto;
     VelocityUpdate velocityUpdate = VelocityUpdate::CellGradient;
     SolverControl pressureSolver{1e-10, 5000};
+    // Residual reduction at which the pressure solves before the step's last one stop (OpenFOAM's relTol);
+    // the last solve goes to pressureSolver.tolerance. 0: every solve to the tolerance. Measured: on the
+    // Goldschmidt-size bench (tests/bench/bench_coupled_bed.cpp) 115 pressure iterations per step at 0,
+    // 63.6 at 0.005, 60.8 at 0.05; the impulsive start of tests/stability/test_gas_turbulence_bounded.cpp
+    // peaks at 6.30 m/s at 0 and 0.005, 6.64 at 0.01, 12.5 at 0.05 (5 m/s inflow): the first corrector's
+    // error survives the second when its solve stops early.
+    double pressureReduction = 0.005;
     PressurePreconditioner pressurePreconditioner = PressurePreconditioner::Auto;
     SolverControl momentumSolver{1e-9, 500};
     TurbulenceModel turbulence = TurbulenceModel::Laminar;

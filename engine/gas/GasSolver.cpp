@@ -51,6 +51,11 @@ GasSolver::GasSolver(std::shared_ptr<const mesh::Mesh> mesh, GasSettings setting
       pressureEquation_(pattern_), momentumSource_(VectorField::Zero(mesh_->nCells(), 3)),
       pressureCoefficient_(ScalarField::Ones(mesh_->nCells())) {
     const mesh::Mesh& m = *mesh_;
+    bool anyNonOrthogonalFace = false;
+    for (mesh::Index f = 0; f < m.nFaces() && !anyNonOrthogonalFace; ++f)
+        anyNonOrthogonalFace = deltas_.correction[f].norm() > 1e-12 * m.faceAreas[f].norm();
+    nonOrthogonalCorrectors_ =
+        anyNonOrthogonalFace || gradientOrder_ != GradientOrder::Linear ? settings_.nonOrthogonalCorrectors : 0;
     pressureGradientValues_ = VectorField::Zero(m.nCells(), 3);
     pressureForceGradient_ = VectorField::Zero(m.nCells(), 3);
     // Read by the face corrections before the first pressure gradient when there is no momentum predictor.
@@ -206,7 +211,8 @@ GasStepReport GasSolver::advance(double dt) {
         assembleMomentum(dt, weights, report);
         if (outer == 0) computeOldVelocityGradients(weights);
         if (settings_.momentumPredictor) solveMomentum(report);
-        for (int corrector = 0; corrector < settings_.correctors; ++corrector) correctPressure(dt, weights, report);
+        for (int corrector = 0; corrector < settings_.correctors; ++corrector)
+            correctPressure(dt, weights, outer + 1 == settings_.outerCorrectors && corrector + 1 == settings_.correctors, report);
     }
     imbalance_ = computeImbalance(dt, weights);
     const ScalarField& imbalance = imbalance_;

@@ -94,7 +94,7 @@ private:
     // Sets report.momentumDominance and dominantCell from the assembled matrix.
     void assembleMomentum(double dt, const TimeWeights& weights, GasStepReport& report);
     void solveMomentum(GasStepReport& report);
-    void correctPressure(double dt, const TimeWeights& weights, GasStepReport& report);
+    void correctPressure(double dt, const TimeWeights& weights, bool finalCorrector, GasStepReport& report);
     void computeVelocityGradients();
     // ∇u of the old time levels, for the skewness part of the old face velocities in ddtCorr (GasPressure.cpp);
     // only on meshes with skewed faces. Called after the step's first assembleMomentum, whose ∇u is ∇u^n.
@@ -110,6 +110,10 @@ private:
     std::shared_ptr<const MatrixPattern> pattern_;
     std::vector<char> velocityBoundaryFaces_, pressureBoundaryFaces_;
     GradientOrder gradientOrder_;
+    // The non-orthogonal correctors the pressure solve runs: the setting's, or none where the deferred part is
+    // zero (no face with a non-orthogonal vector k, and the linear gradient, whose face correction is k·∇p).
+    // There the extra solve repeats the last one.
+    int nonOrthogonalCorrectors_ = 0;
     LeastSquaresGradient velocityGradient_, pressureGradient_, voidageGradient_;
     // p_rgh on boundary faces: fixed on pressure outlets; elsewhere the value whose normal gradient gives
     // the prescribed flux (OpenFOAM's fixedFluxPressure), so the cell gradient next to an inlet or wall

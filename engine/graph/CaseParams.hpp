@@ -62,6 +62,7 @@ struct GasParams {
     double velocityRelaxation = 1.0;
     double pressureRelaxation = 1.0;
     double pressureTolerance = 1e-10;  // relative residual of the pressure solve
+    double pressureReduction = 0.005;  // residual reduction of the solves before the step's last
     std::string pressurePreconditioner = "auto";  // auto | jacobi | incomplete_cholesky | two_level
 
     friend bool operator==(const GasParams&, const GasParams&) = default;

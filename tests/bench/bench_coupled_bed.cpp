@@ -8,7 +8,7 @@
 // cells, ≈ 25 000 parcels, 3 DEM sub-steps per gas step; DPMFoam: 0.42 s per gas step on this machine)
 // at --threads-max threads. Speed is printed, never asserted.
 //   bench_coupled_bed [--parcels N] [--cells-per-side N] [--substeps N] [--steps N] [--settle N]
-//                     [--threads-max N] [--scene column|goldschmidt|both]
+//                     [--threads-max N] [--scene column|goldschmidt|both] [--gas key=value]...
 // The column is n x n x 4n cells of 2.5 parcel diameters (default n = 14: 10 976 cells, 20 000 parcels);
 // the issue's reference size is --parcels 100000 --cells-per-side 23 (48 668 cells).
 #include <algorithm>
@@ -40,6 +40,7 @@ struct SceneSpec {
     long parcels = 20000;
     int cellsAcross = 14;
     int substeps = 5;      // DEM sub-steps per gas step
+    std::string gasKeys;   // extra [gas] lines, from --gas key=value
 };
 
 constexpr double kDiameter = 1.52e-3, kDensity = 2523.0, kYoungs = 1e6, kPoisson = 0.3;
@@ -62,7 +63,7 @@ std::unique_ptr<graph::Simulation> makeScene(const SceneSpec& spec, CaseParams& 
         << "[mesh]\nfile = \"" << CGDEM_SOURCE_DIR << "/cases/demo/demo.geo\"\n"   // (the column is built in memory)
         << "[boundary.inlet]\ntype = \"velocity_inlet\"\nnormal_velocity = 1.2\n"
         << "[boundary.outlet]\ntype = \"pressure_outlet\"\n[boundary.walls]\ntype = \"wall\"\n"
-        << "[gas]\ndensity = 1.2\nviscosity = 1.8e-5\ndt = " << gasDt << "\n"
+        << "[gas]\ndensity = 1.2\nviscosity = 1.8e-5\ndt = " << gasDt << "\n" << spec.gasKeys
         << "[particles]\ndensity = " << kDensity << "\ndiameter = " << kDiameter << "\ncount = " << spec.parcels
         << "\ncount_of = \"parcels\"\nfill = \"box [0.0001,0.0001,0.0001] [" << width - 1e-4 << "," << width - 1e-4 << ","
         << fillHeight << "]\"\nyoungs_modulus = " << kYoungs << "\npoisson_ratio = " << kPoisson
@@ -152,7 +153,7 @@ void runScene(const SceneSpec& spec, long settle, long steps, int threadsMin, in
 } // namespace
 
 int main(int argc, char** argv) {
-    SceneSpec column{"column", 20000, 14, 5};
+    SceneSpec column{"column", 20000, 14, 5, ""};
     long steps = 20, settle = 20;
     int threadsMax = 2;
     std::string scene = "both";
@@ -166,6 +167,7 @@ int main(int argc, char** argv) {
         else if (key == "--settle") settle = std::atol(value);
         else if (key == "--threads-max") threadsMax = std::atoi(value);
         else if (key == "--scene") scene = value;
+        else if (key == "--gas") column.gasKeys += std::string(value) + "\n";   // e.g. pressure_reduction=0
         else { std::fprintf(stderr, "unknown option %s\n", key.c_str()); return 1; }
     }
     if (argc % 2 == 0) { std::fprintf(stderr, "option %s needs a value\n", argv[argc - 1]); return 1; }
@@ -178,7 +180,7 @@ int main(int argc, char** argv) {
     if (scene == "column" || scene == "both") runScene(column, settle, steps, 1, threadsMax);
     if (scene == "goldschmidt" || scene == "both") {
         // 11 x 11 x 44 = 5 324 cells, 25 000 parcels, 3 sub-steps: the DPMFoam tutorial's size.
-        const SceneSpec goldschmidt{"goldschmidt", 25000, 11, 3};
+        const SceneSpec goldschmidt{"goldschmidt", 25000, 11, 3, column.gasKeys};
         runScene(goldschmidt, settle, steps, threadsMax, threadsMax);
         std::printf("(target: under 20 ms per gas step at %d threads; DPMFoam 420 ms)\n", threadsMax);
     }
