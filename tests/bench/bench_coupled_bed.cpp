@@ -16,6 +16,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <exception>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
@@ -157,6 +158,7 @@ int main(int argc, char** argv) {
     long steps = 20, settle = 20;
     int threadsMax = 2;
     std::string scene = "both";
+    std::string gasKeys;   // --gas key=value, for both scenes
     for (int a = 1; a + 1 < argc; a += 2) {
         const std::string key = argv[a];
         const char* value = argv[a + 1];
@@ -167,7 +169,7 @@ int main(int argc, char** argv) {
         else if (key == "--settle") settle = std::atol(value);
         else if (key == "--threads-max") threadsMax = std::atoi(value);
         else if (key == "--scene") scene = value;
-        else if (key == "--gas") column.gasKeys += std::string(value) + "\n";   // e.g. pressure_reduction=0
+        else if (key == "--gas") gasKeys += std::string(value) + "\n";   // e.g. pressure_reduction=0
         else { std::fprintf(stderr, "unknown option %s\n", key.c_str()); return 1; }
     }
     if (argc % 2 == 0) { std::fprintf(stderr, "option %s needs a value\n", argv[argc - 1]); return 1; }
@@ -177,12 +179,18 @@ int main(int argc, char** argv) {
         load >> one;
         std::printf("load average (1 min) at start: %s\n", one.c_str());
     }
-    if (scene == "column" || scene == "both") runScene(column, settle, steps, 1, threadsMax);
-    if (scene == "goldschmidt" || scene == "both") {
-        // 11 x 11 x 44 = 5 324 cells, 25 000 parcels, 3 sub-steps: the DPMFoam tutorial's size.
-        const SceneSpec goldschmidt{"goldschmidt", 25000, 11, 3, column.gasKeys};
-        runScene(goldschmidt, settle, steps, threadsMax, threadsMax);
-        std::printf("(target: under 20 ms per gas step at %d threads; DPMFoam 420 ms)\n", threadsMax);
+    column.gasKeys = gasKeys;
+    try {
+        if (scene == "column" || scene == "both") runScene(column, settle, steps, 1, threadsMax);
+        if (scene == "goldschmidt" || scene == "both") {
+            // 11 x 11 x 44 = 5 324 cells, 25 000 parcels, 3 sub-steps: the DPMFoam tutorial's size.
+            const SceneSpec goldschmidt{"goldschmidt", 25000, 11, 3, gasKeys};
+            runScene(goldschmidt, settle, steps, threadsMax, threadsMax);
+            std::printf("(target: under 20 ms per gas step at %d threads; DPMFoam 420 ms)\n", threadsMax);
+        }
+    } catch (const std::exception& error) {   // a bad --gas value names the key in the scene's config
+        std::fprintf(stderr, "bench_coupled_bed: %s\n", error.what());
+        return 1;
     }
     return 0;
 }
