@@ -1,5 +1,6 @@
 #include "engine/gas/BiCgStab.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "engine/gas/DeterministicSum.hpp"
@@ -17,7 +18,8 @@ SolveResult solveBiCgStab(const CellMatrix& matrix, const ScalarField& rhs, Scal
     double residual = std::sqrt(dot(r, r)) / norm;
     result.initialResidual = residual;
     result.finalResidual = residual;
-    if (residual <= control.tolerance) {
+    const double target = std::max(control.tolerance, control.reduction * residual);
+    if (residual <= target) {
         result.converged = true;
         return result;
     }
@@ -39,7 +41,7 @@ SolveResult solveBiCgStab(const CellMatrix& matrix, const ScalarField& rhs, Scal
         parallelFor(n, [&](std::int64_t i) { s[i] = r[i] - alpha * v[i]; });
         result.iterations = it;
         const double sNorm = std::sqrt(dot(s, s)) / norm;
-        if (sNorm <= control.tolerance) {
+        if (sNorm <= target) {
             parallelFor(n, [&](std::int64_t i) { x[i] += alpha * pHat[i]; });
             residual = sNorm;
             result.converged = true;
@@ -54,7 +56,7 @@ SolveResult solveBiCgStab(const CellMatrix& matrix, const ScalarField& rhs, Scal
             r[i] = s[i] - omega * t[i];
         });
         residual = std::sqrt(dot(r, r)) / norm;
-        if (residual <= control.tolerance) {
+        if (residual <= target) {
             result.converged = true;
             break;
         }

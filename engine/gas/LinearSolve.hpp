@@ -8,9 +8,9 @@ namespace cgdem::gas {
 struct SolverControl {
     double tolerance = 1e-10;   // relative residual to reach
     int maxIterations = 1000;
-    // Or stop once the residual has fallen by this factor from where the solve started (OpenFOAM's relTol):
-    // for the pressure solves of PISO's non-final correctors, whose fluxes the final corrector replaces.
-    // 0: off.
+    // Or stop once the residual has fallen by this factor from where the solve started (OpenFOAM's relTol),
+    // in CG and BiCGSTAB alike: for the pressure solves of PISO's non-final correctors, whose fluxes the final
+    // corrector replaces. 0: off.
     double reduction = 0.0;
 };
 

@@ -23,9 +23,7 @@ using namespace cgdem::io;
 
 namespace {
 
-fs::path scratch() {
-    return cgdem::test::testFolder();
-}
+using cgdem::test::testFolder;
 
 fs::path writeFile(const fs::path& dir, const std::string& name, const std::string& content) {
     fs::path file = dir / name;
@@ -68,7 +66,7 @@ const std::string particlesBlock =
 // A bad config: `content`, whose offending line contains `needle`, must fail there naming the key.
 void expectBadLine(const std::string& name, const std::string& content, const std::string& needle,
                    const std::vector<std::string>& fragments) {
-    const fs::path file = writeFile(scratch(), name, content);
+    const fs::path file = writeFile(testFolder(), name, content);
     expectError(file, lineOf(content, needle), fragments);
 }
 
@@ -202,7 +200,7 @@ double schemaDefault(const std::string& section, const std::string& key) {
 // --- good configs --------------------------------------------------------------------------------------
 
 TEST(Config, FullConfigReadsEveryValue) {
-    const fs::path file = writeFile(scratch(), "case.toml", fullConfig);
+    const fs::path file = writeFile(testFolder(), "case.toml", fullConfig);
     const CaseParams params = loadConfig(file.parent_path());
     EXPECT_EQ(params.name, "rect_bed");
     EXPECT_EQ(params.configFile, file);
@@ -272,7 +270,7 @@ TEST(Config, FullConfigReadsEveryValue) {
 }
 
 TEST(Config, ResolvedTomlRoundTripsExactly) {
-    const fs::path dir = scratch();
+    const fs::path dir = testFolder();
     const CaseParams original = loadConfig(writeFile(dir, "case.toml", fullConfig));
     const std::string resolved = resolvedToml(original);
     const CaseParams reloaded = loadConfig(writeFile(dir, "resolved.toml", resolved));
@@ -294,7 +292,7 @@ TEST(Config, ResolvedTomlRoundTripsExactly) {
 // Found by fuzzing (tests/fuzz/fuzz_config): the resolved config of a .msh case wrote mesh.size and
 // mesh.elements, which the reader refuses for a .msh, so case.resolved.toml of such a run did not load.
 TEST(Config, ResolvedTomlOfAMshCaseLoads) {
-    const fs::path dir = scratch();
+    const fs::path dir = testFolder();
     const CaseParams original = loadConfig(writeFile(dir, "msh.toml", "[mesh]\nfile = \"bed.msh\"\nrenumber = true\n"));
     const std::string resolved = resolvedToml(original);
     EXPECT_EQ(resolved.find("size ="), std::string::npos) << resolved;
@@ -304,7 +302,7 @@ TEST(Config, ResolvedTomlOfAMshCaseLoads) {
 }
 
 TEST(Config, ResolvedTomlWritesEveryApplicableKey) {
-    const fs::path dir = scratch();
+    const fs::path dir = testFolder();
     const auto resolved = toml::parse(resolvedToml(loadConfig(writeFile(dir, "case.toml", fullConfig))));
     for (const auto& section : configSchema()) {
         if (section.kind != SectionKind::Table) continue;
@@ -320,7 +318,7 @@ TEST(Config, ResolvedTomlWritesEveryApplicableKey) {
 }
 
 TEST(Config, DefaultsFillInFromTheSchema) {
-    const fs::path dir = scratch() / "my_case";
+    const fs::path dir = testFolder() / "my_case";
     fs::create_directories(dir);
     writeFile(dir, "case.toml", minimal + "[gas]\n" + particlesBlock);
     const CaseParams params = loadConfig(dir);
@@ -349,7 +347,7 @@ TEST(Config, DefaultsFillInFromTheSchema) {
 }
 
 TEST(Config, BoundsAreInclusiveOrExclusiveAsDeclared) {
-    const fs::path dir = scratch();
+    const fs::path dir = testFolder();
     const std::string edges = minimal + particlesBlock +
                               "restitution = 1.0\npoisson_ratio = -0.99\nfriction = 0\n[coarse_graining]\nscale_factor = 1\n";
     const CaseParams params = loadConfig(writeFile(dir, "edges.toml", edges));
@@ -365,7 +363,7 @@ TEST(Config, BoundsAreInclusiveOrExclusiveAsDeclared) {
 }
 
 TEST(Config, OverridesApplyAndAreValidated) {
-    const fs::path dir = scratch();
+    const fs::path dir = testFolder();
     const fs::path file = writeFile(dir, "case.toml", fullConfig);
     const CaseParams params = loadConfig(file, {"coarse_graining.scale_factor=2", "boundary.inlet.velocity=[0,0,1.6]",
                                                "particles.rolling_model=cdt", "time.dem_dt=auto", "case.name=\"variant\""});
@@ -390,7 +388,7 @@ TEST(Config, OverridesApplyAndAreValidated) {
 }
 
 TEST(Config, BadOverridesNameTheOverride) {
-    const fs::path file = writeFile(scratch(), "case.toml", fullConfig);
+    const fs::path file = writeFile(testFolder(), "case.toml", fullConfig);
     auto expectOverrideError = [&](const std::string& override, const std::vector<std::string>& fragments) {
         const std::string message = errorOf(file, {override});
         const std::string key = override.substr(0, override.find('='));
@@ -435,10 +433,10 @@ TEST(ConfigErrors, UnknownSectionSuggestsNearest) {
     expectBadLine("section.toml", minimal + "[gass]\ndensity = 1.2\n", "[gass]", {"[gass]", "did you mean 'gas'?"});
 }
 
-TEST(ConfigErrors, EmptyFile) { expectError(writeFile(scratch(), "empty.toml", ""), 1, {"empty config", "[mesh]"}); }
+TEST(ConfigErrors, EmptyFile) { expectError(writeFile(testFolder(), "empty.toml", ""), 1, {"empty config", "[mesh]"}); }
 
 TEST(ConfigErrors, CommentOnlyFileIsEmpty) {
-    expectError(writeFile(scratch(), "comments.toml", "# nothing here\n\n"), 1, {"empty config"});
+    expectError(writeFile(testFolder(), "comments.toml", "# nothing here\n\n"), 1, {"empty config"});
 }
 
 TEST(ConfigErrors, BinaryFile) {
@@ -564,7 +562,7 @@ TEST(ConfigErrors, MissingMeshFileKey) {
 }
 
 TEST(ConfigErrors, MissingMeshSection) {
-    expectError(writeFile(scratch(), "no_mesh.toml", "[gas]\ndensity = 1.2\n"), 0, {"[mesh]"});
+    expectError(writeFile(testFolder(), "no_mesh.toml", "[gas]\ndensity = 1.2\n"), 0, {"[mesh]"});
 }
 
 TEST(ConfigErrors, BadMeshExtension) {
@@ -618,7 +616,7 @@ TEST(ConfigErrors, PressureDropNamesUnknownProbe) {
 TEST(ConfigErrors, DuplicateProbeName) {
     const std::string content = minimal + "[[output.probe]]\nname = \"p0\"\npoint = [0, 0, 0]\n"
                                           "[[output.probe]]\nname = \"p0\"\npoint = [0, 0, 1]\n";
-    const fs::path file = writeFile(scratch(), "probes.toml", content);
+    const fs::path file = writeFile(testFolder(), "probes.toml", content);
     expectError(file, lineOf(content, "[[output.probe]]\nname = \"p0\"\npoint = [0, 0, 1]") + 1,
                 {"output.probe[2].name", "duplicate"});
 }
@@ -646,17 +644,17 @@ TEST(ConfigErrors, OverlappingEmmsBands) {
     const std::string content = minimal + "[gas]\n" + particlesBlock + "[coupling]\ndrag_correction = \"table\"\n" +
                                 "[[coupling.emms_band]]\nvoidage_min = 0.6\nvoidage_max = 0.8\n" + band +
                                 "[[coupling.emms_band]]\nvoidage_min = 0.7\nvoidage_max = 0.9\n" + band;
-    const fs::path file = writeFile(scratch(), "bands.toml", content);
+    const fs::path file = writeFile(testFolder(), "bands.toml", content);
     expectError(file, lineOf(content, "voidage_min = 0.7") - 1, {"coupling.emms_band[2]", "overlaps"});
 }
 
 TEST(ConfigErrors, MissingFile) {
-    const fs::path file = scratch() / "absent.toml";
+    const fs::path file = testFolder() / "absent.toml";
     expectError(file, 0, {"no such file"});
 }
 
 TEST(ConfigErrors, FolderWithoutCaseToml) {
-    const fs::path dir = scratch() / "empty_case";
+    const fs::path dir = testFolder() / "empty_case";
     fs::create_directories(dir);
     const std::string message = errorOf(dir);
     EXPECT_EQ(message.rfind(dir.string(), 0), 0u) << message;
@@ -666,7 +664,7 @@ TEST(ConfigErrors, FolderWithoutCaseToml) {
 // Mangled versions of a good config (each line dropped, the file cut at many points, each value replaced
 // by a string) either load or throw InputError: never another exception, never a crash.
 TEST(ConfigErrors, MangledConfigsOnlyEverThrowInputError) {
-    const fs::path dir = scratch();
+    const fs::path dir = testFolder();
     std::vector<std::string> lines;
     std::istringstream stream(fullConfig);
     for (std::string line; std::getline(stream, line);) lines.push_back(line);
@@ -704,7 +702,7 @@ TEST(Config, SizeClassesReadInOrderWithTheirSauterMeanAsTheDiameter) {
                                 "[[particles.size_class]]\ndiameter = 1.0e-3\nfraction = 0.2\n"
                                 "[[particles.size_class]]\ndiameter = 1.5e-3\nfraction = 0.5\n"
                                 "[[particles.size_class]]\ndiameter = 2.0e-3\nfraction = 0.3\n";
-    const fs::path file = writeFile(scratch(), "classes.toml", content);
+    const fs::path file = writeFile(testFolder(), "classes.toml", content);
     const CaseParams params = loadConfig(file);
     ASSERT_TRUE(params.particles);
     ASSERT_EQ(params.particles->sizeClasses.size(), 3u);
@@ -715,7 +713,7 @@ TEST(Config, SizeClassesReadInOrderWithTheirSauterMeanAsTheDiameter) {
     // The resolved config carries the table and loads to the same parameters.
     const std::string resolved = resolvedToml(params);
     EXPECT_NE(resolved.find("[[particles.size_class]]"), std::string::npos) << resolved;
-    const CaseParams again = loadConfig(writeFile(scratch(), "case.toml", resolved));
+    const CaseParams again = loadConfig(writeFile(testFolder(), "case.toml", resolved));
     EXPECT_EQ(again.particles->sizeClasses, params.particles->sizeClasses);
     EXPECT_EQ(again.particles->diameter, params.particles->diameter);
 }
@@ -735,7 +733,7 @@ TEST(ConfigErrors, SizeClassesWithoutATableOrWithADiameterOrARepeatedClass) {
                   "diameter = 1e-3", {"particles.diameter applies only when", "classes"});
     const std::string repeated = head + "[[particles.size_class]]\ndiameter = 1.0e-3\nfraction = 0.5\n"
                                         "[[particles.size_class]]\ndiameter = 1.0e-3\nfraction = 0.5\n";
-    const fs::path file = writeFile(scratch(), "repeated.toml", repeated);
+    const fs::path file = writeFile(testFolder(), "repeated.toml", repeated);
     expectError(file, lineOf(repeated, "fraction = 0.5\n[[") + 2, {"particles.size_class[2].diameter", "class already"});
     expectBadLine("without.toml", particlesBlock + minimal + "[[particles.size_class]]\ndiameter = 1.0e-3\nfraction = 1.0\n",
                   "[[particles.size_class]]", {"particles.size_class", "applies only when", "classes"});
@@ -746,7 +744,7 @@ TEST(Config, WallPropertiesReadPerPatchAndRoundTrip) {
                                 "[boundary.walls]\ntype = \"wall\"\nrestitution = 0.6\nfriction = 0.2\n"
                                 "youngs_modulus = 2e11\npoisson_ratio = 0.28\nrolling_friction = 0.01\n"
                                 "[boundary.inlet]\ntype = \"velocity_inlet\"\nnormal_velocity = 1.0\nfriction = 0.4\n";
-    const CaseParams params = loadConfig(writeFile(scratch(), "walls.toml", content));
+    const CaseParams params = loadConfig(writeFile(testFolder(), "walls.toml", content));
     ASSERT_EQ(params.boundaries.size(), 2u);
     const BoundaryParams& inlet = params.boundaries[0];
     const BoundaryParams& walls = params.boundaries[1];
@@ -756,7 +754,7 @@ TEST(Config, WallPropertiesReadPerPatchAndRoundTrip) {
     EXPECT_EQ(walls.wallRollingFriction, 0.01);
     EXPECT_EQ(inlet.wallFriction, 0.4);
     EXPECT_FALSE(inlet.wallRestitution.has_value());
-    const CaseParams again = loadConfig(writeFile(scratch(), "case.toml", resolvedToml(params)));
+    const CaseParams again = loadConfig(writeFile(testFolder(), "case.toml", resolvedToml(params)));
     ASSERT_EQ(again.boundaries.size(), 2u);
     for (std::size_t k = 0; k < 2; ++k) {
         EXPECT_EQ(again.boundaries[k].wallRestitution, params.boundaries[k].wallRestitution);
@@ -790,11 +788,11 @@ TEST(Config, SizeClassScaleFactorsReadAndRoundTrip) {
                                 "[particles]\ncount = 1000\nfill = \"below 0.15\"\nsize_distribution = \"classes\"\n"
                                 "[[particles.size_class]]\ndiameter = 1.0e-3\nfraction = 0.3\nscale_factor = 6.0\n"
                                 "[[particles.size_class]]\ndiameter = 2.0e-3\nfraction = 0.7\n";
-    const CaseParams params = loadConfig(writeFile(scratch(), "own_l.toml", content));
+    const CaseParams params = loadConfig(writeFile(testFolder(), "own_l.toml", content));
     ASSERT_EQ(params.particles->sizeClasses.size(), 2u);
     EXPECT_EQ(params.particles->sizeClasses[0].scaleFactor, 6.0);
     EXPECT_FALSE(params.particles->sizeClasses[1].scaleFactor.has_value());
-    const CaseParams again = loadConfig(writeFile(scratch(), "case.toml", resolvedToml(params)));
+    const CaseParams again = loadConfig(writeFile(testFolder(), "case.toml", resolvedToml(params)));
     EXPECT_EQ(again.particles->sizeClasses, params.particles->sizeClasses);
     std::string belowOne = content;
     belowOne.replace(belowOne.find("scale_factor = 6.0"), 18, "scale_factor = 0.5");

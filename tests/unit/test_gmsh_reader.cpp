@@ -29,12 +29,10 @@ const fs::path sourceDir = CGDEM_SOURCE_DIR;
 const fs::path rectBed = sourceDir / "cases/rect_bed/rect_bed.geo";
 const fs::path psri = sourceDir / "cases/psri_semicircular/psri.geo";
 
-fs::path scratch() {
-    return cgdem::test::testFolder();
-}
+using cgdem::test::testFolder;
 
 fs::path writeFile(const std::string& name, const std::string& text) {
-    const fs::path path = scratch() / name;
+    const fs::path path = testFolder() / name;
     std::ofstream out(path, std::ios::binary);
     out << text;
     return path;
@@ -177,13 +175,13 @@ TEST(GmshReader, MshRoundTripInEveryFormat) {
     for (const Format& format : formats) {
         gmsh::option::setNumber("Mesh.MshFileVersion", format.version);
         gmsh::option::setNumber("Mesh.Binary", format.binary);
-        gmsh::write((scratch() / format.file).string());
+        gmsh::write((testFolder() / format.file).string());
     }
     gmsh::finalize();
 
     for (const Format& format : formats) {
         SCOPED_TRACE(format.file);
-        const RawMesh mesh = readGmsh(scratch() / format.file);
+        const RawMesh mesh = readGmsh(testFolder() / format.file);
         EXPECT_EQ(mesh.points.size(), reference.points.size());
         ASSERT_EQ(mesh.nCells(), reference.nCells());
         EXPECT_EQ(mesh.cellPoints.size(), reference.cellPoints.size());
@@ -322,7 +320,7 @@ TEST(GmshReader, RefusesBadMeshes) {
                                                     "$EndNodes\n$Elements\n1\n1 11 2 1 1 1 2 3 4 5 6 7 8 9 10\n"
                                                     "$EndElements\n"),
                   "element 1 is a Tetrahedron 10, 10 nodes (gmsh type 11)");
-    expectRefused(scratch() / "does_not_exist.msh", "no such mesh file");
+    expectRefused(testFolder() / "does_not_exist.msh", "no such mesh file");
     expectRefused(writeFile("orphan_surface.msh",
                             format22 + "$PhysicalNames\n1\n2 1 \"inlet\"\n$EndPhysicalNames\n"
                                        "$Nodes\n5\n1 0 0 0\n2 1 0 0\n3 0 1 0\n4 0 0 1\n5 3 3 3\n$EndNodes\n"
@@ -401,7 +399,7 @@ TEST(GmshReader, RefusesTruncatedBinaryAndVersion4Errors) {
     gmsh::model::mesh::generate(3);
     gmsh::option::setNumber("Mesh.MshFileVersion", 4.1);
     gmsh::option::setNumber("Mesh.Binary", 1);
-    const fs::path whole = scratch() / "whole_binary.msh";
+    const fs::path whole = testFolder() / "whole_binary.msh";
     gmsh::write(whole.string());
     gmsh::finalize();
     std::ifstream in(whole, std::ios::binary);
