@@ -3,7 +3,12 @@ BUILD ?= build
 JOBS ?= $(shell nproc)
 DEBIAN_PACKAGES = cmake make g++ pkg-config libtbb-dev libeigen3-dev libvtk9-dev libtomlplusplus-dev \
   libcli11-dev libspdlog-dev libfmt-dev nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev \
-  libgmsh-dev libmetis-dev python3-matplotlib clang libclang-rt-dev
+  libgmsh-dev libmetis-dev python3-matplotlib clang libclang-rt-dev debootstrap
+
+# Brought to the archive's current version whenever packages are installed: VTK's XML reader depends on
+# expat's behaviour, and the read-back tests must see the expat a current Debian 12 has (2.5.0-1+deb12u2
+# and later defer reparsing of large tokens), not an older image's.
+CURRENT_PACKAGES = libexpat1
 
 # One clang build with ASan + UBSan in every cgdem library serves both the fuzz targets and the sanitized
 # unit and stability tests (libFuzzer's coverage instrumentation does not change what the tests run).
@@ -15,7 +20,7 @@ SANITIZE_CONFIGURE = cmake -S . -B $(SANITIZE_BUILD) -DCMAKE_BUILD_TYPE=RelWithD
   -DCGDEM_FUZZ=ON -DCGDEM_BUILD_TESTS=ON -DCGDEM_TEST_FAMILIES='unit;stability' -DCGDEM_BUILD_BENCH=OFF
 TSAN_BUILD ?= build-tsan
 
-.PHONY: deps build demo test bench fuzz sanitize tsan clean
+.PHONY: deps build demo test bench fuzz sanitize tsan paraview-roots paraview-test clean
 
 deps:
 	@missing=""; for p in $(DEBIAN_PACKAGES); do \
@@ -24,7 +29,7 @@ deps:
 	if [ -n "$$missing" ]; then \
 	  sudo=""; [ "$$(id -u)" -eq 0 ] || sudo=sudo; \
 	  echo "installing:$$missing"; \
-	  $$sudo apt-get update && DEBIAN_FRONTEND=noninteractive $$sudo apt-get install -y --no-install-recommends $$missing; \
+	  $$sudo apt-get update && DEBIAN_FRONTEND=noninteractive $$sudo apt-get install -y --no-install-recommends $$missing $(CURRENT_PACKAGES); \
 	fi
 
 build: deps
@@ -115,6 +120,20 @@ tsan: deps
 	cd $(TSAN_BUILD) && export TSAN_OPTIONS=suppressions=$(CURDIR)/tests/sanitize/tsan.supp:halt_on_error=1:second_deadlock_stack=1 && \
 	  ctest --output-on-failure -j $(JOBS) --timeout 1800 -L unit && \
 	  ctest --output-on-failure -j $(JOBS) --timeout 1800 -L stability -R '$(TSAN_STABILITY)'
+
+# The real-client check of the VTK output (tests/paraview/): ParaView as Debian ships it (5.11 in bookworm,
+# 5.13 in trixie) opens the demo's case.pvd at every time step and a mesh.vtu, and reads back exactly
+# cgdem's own values; files in the raw appended layout (output.vtk_encoding = "appended") must be refused
+# by 5.11 on Debian 12's current expat and open in 5.13. Debian's paraview cannot share a system with
+# libvtk9-dev, so each lives in its own Debian root made by debootstrap (as root; about 3 GB and 4-5 min of
+# downloads each), cached in PARAVIEW_ROOTS between runs. CI makes the roots while `make test` runs.
+PARAVIEW_ROOTS ?= /var/tmp/cgdem-paraview
+paraview-roots:
+	tests/paraview/paraview_root.sh bookworm $(PARAVIEW_ROOTS)/bookworm
+	tests/paraview/paraview_root.sh trixie $(PARAVIEW_ROOTS)/trixie
+
+paraview-test: build paraview-roots
+	tests/paraview/check_paraview.sh $(BUILD) $(PARAVIEW_ROOTS)/bookworm=refused $(PARAVIEW_ROOTS)/trixie=opens
 
 bench: build
 	@ls $(BUILD)/bench

@@ -36,7 +36,7 @@ namespace {
 
 // Writes the published cell and parcel fields of the state at one output time and lists them in the pvd.
 void writeSnapshot(const graph::SimulationState& state, const std::filesystem::path& outDir, int index, double time,
-                   PvdSeries& pvd) {
+                   VtkEncoding encoding, PvdSeries& pvd) {
     auto views = [](const std::vector<graph::SimulationState::OutputField>& fields) {
         std::vector<FieldView> out;
         for (const auto& f : fields) {
@@ -47,7 +47,7 @@ void writeSnapshot(const graph::SimulationState& state, const std::filesystem::p
     };
     if (!state.cellFields.empty()) {
         const std::string name = fmt::format("gas_{:06d}.vtu", index);
-        writeCellsVtu(outDir / name, *state.mesh, views(state.cellFields));
+        writeCellsVtu(outDir / name, *state.mesh, views(state.cellFields), encoding);
         pvd.add(time, outDir / name, "gas");
     }
     if (state.parcelPositions) {
@@ -55,7 +55,7 @@ void writeSnapshot(const graph::SimulationState& state, const std::filesystem::p
         std::vector<mesh::Vec3> positions(flat.size() / 3);
         for (std::size_t i = 0; i < positions.size(); ++i) positions[i] = mesh::Vec3(flat[3 * i], flat[3 * i + 1], flat[3 * i + 2]);
         const std::string name = fmt::format("parcels_{:06d}.vtp", index);
-        writeParcelsVtp(outDir / name, positions, views(state.parcelFields));
+        writeParcelsVtp(outDir / name, positions, views(state.parcelFields), encoding);
         pvd.add(time, outDir / name, "parcels");
     }
 }
@@ -151,7 +151,7 @@ RunResult runCase(const CaseParams& caseParams, const RunOptions& options) {
         csv.emplace(ProbesCsv::resume(csvPath, sampler.columns(), info.time));
     } else {
         pvd.emplace(pvdPath);
-        writeSnapshot(state, result.outDir, counters.nextSnapshot++, 0.0, *pvd);
+        writeSnapshot(state, result.outDir, counters.nextSnapshot++, 0.0, params.output.vtkEncoding, *pvd);
         csv.emplace(csvPath, sampler.columns());
         csv->append(0.0, sampleProbes(0.0));
     }
@@ -174,7 +174,7 @@ RunResult runCase(const CaseParams& caseParams, const RunOptions& options) {
         const bool last = state.step == lastStep;
         if (crossed(previous, now, params.output.vtkInterval) || last) {
             progress.clear();
-            writeSnapshot(state, result.outDir, counters.nextSnapshot++, now, *pvd);
+            writeSnapshot(state, result.outDir, counters.nextSnapshot++, now, params.output.vtkEncoding, *pvd);
         }
         if (params.output.probeInterval == 0.0 || crossed(previous, now, params.output.probeInterval) || last)
             csv->append(now, sampleProbes(now));

@@ -628,6 +628,7 @@ OutputParams readOutput(Section& section, std::vector<Section>& probeSections, s
     output.probeInterval = section.take<double>("probe_interval");
     output.checkpointInterval = section.take<double>("checkpoint_interval");
     output.profileBins = static_cast<int>(section.take<long long>("profile_bins"));
+    output.vtkEncoding = section.take<std::string>("vtk_encoding") == "appended" ? VtkEncoding::Appended : VtkEncoding::Inline;
     section.expectAllTaken();
     if (output.statisticsFrom >= time.end)
         fail(section.whereKey("statistics_from"),
@@ -795,7 +796,8 @@ Values timeValues(const TimeParams& time) {
 Values outputValues(const OutputParams& output) {
     return {{"vtk_interval", output.vtkInterval}, {"statistics_from", output.statisticsFrom},
             {"probe_interval", output.probeInterval}, {"checkpoint_interval", output.checkpointInterval},
-            {"profile_bins", static_cast<long long>(output.profileBins)}};
+            {"profile_bins", static_cast<long long>(output.profileBins)},
+            {"vtk_encoding", std::string(output.vtkEncoding == VtkEncoding::Appended ? "appended" : "inline")}};
 }
 
 // TOML text of one value. Floats are written in their shortest round-trip form (toml++'s own writer

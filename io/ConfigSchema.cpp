@@ -316,7 +316,11 @@ std::vector<SectionSchema> buildSchema() {
          key("checkpoint_interval", VT::Float, 0.0, nonNegative(), "s",
              "Interval of checkpoints (alternating checkpoint_a.bin / checkpoint_b.bin); 0 = only on SIGINT/SIGTERM."),
          key("profile_bins", VT::Integer, 0LL, range(atLeast(0.0), atMost(1e6)), "-",
-             "Bins of the axial voidage profile; 0 = the mesh's own z resolution (height / mean cell height).")},
+             "Bins of the axial voidage profile; 0 = the mesh's own z resolution (height / mean cell height)."),
+         key("vtk_encoding", VT::String, std::string("inline"), oneOf({"inline", "appended"}), "",
+             "How .vtu/.vtp files hold their zlib-compressed arrays: inline base64 (well-formed XML, opens in "
+             "every ParaView), or raw appended after the XML (smaller, faster to write, but ParaView 5.11 on a "
+             "current Debian 12 refuses it: its expat reads into the raw bytes).")},
         std::nullopt});
 
     sections.push_back({"output.probe", SectionKind::TableArray, false, "[[output.probe]]: a pressure tap.",

@@ -103,34 +103,41 @@ void addFields(vtkDataSetAttributes& attributes, const std::vector<FieldView>& f
     }
 }
 
+// VTK renders the file into memory and writeFileAtomically puts it on disk: a full disk or a file-size limit
+// is then reported like every other output's (the file and the system's reason), and never reaches VTK
+// 9.1's own error path for inline data, which frees position arrays it never allocated (a crash, seen with
+// RLIMIT_FSIZE). The cost is one copy of the file in memory while it is written.
 template <class Writer>
-void writeAtomicallyWithVtk(const std::filesystem::path& path, vtkDataObject& data) {
-    writeFileAtomicallyWith(path, [&](const std::filesystem::path& tempPath) {
-        auto writer = vtkSmartPointer<Writer>::New();
-        const auto errors = VtkErrorCapture::attachTo(writer);
-        writer->SetInputData(&data);
-        writer->SetFileName(tempPath.c_str());
+void writeAtomicallyWithVtk(const std::filesystem::path& path, vtkDataObject& data, VtkEncoding encoding) {
+    auto writer = vtkSmartPointer<Writer>::New();
+    const auto errors = VtkErrorCapture::attachTo(writer);
+    writer->SetInputData(&data);
+    writer->WriteToOutputStringOn();
+    if (encoding == VtkEncoding::Appended) {
         writer->SetDataModeToAppended();
-        writer->EncodeAppendedDataOff();   // raw binary, not base64: smaller and exact
-        writer->SetCompressorTypeToZLib();
-        writer->SetHeaderTypeToUInt64();   // block sizes beyond 4 GiB for large parcel counts
-        // The pipeline reports a generic "returned failure for request" on the executive; the writer's own
-        // message and error code say what went wrong, so the executive's is captured only to keep it quiet.
-        const auto pipelineErrors = VtkErrorCapture::attachTo(writer->GetExecutive());
-        if (writer->Write() != 1 || writer->GetErrorCode() != vtkErrorCode::NoError) {
-            std::string message = fmt::format("{}: VTK could not write the file", path.string());
-            if (errors->hasError()) message += ": " + errors->message();
-            // VTK stores errno as the error code for system errors (vtkErrorCode::GetLastSystemError).
-            if (const unsigned long code = writer->GetErrorCode(); code != vtkErrorCode::NoError)
-                message += fmt::format(": {}", vtkErrorCode::GetStringFromErrorCode(code));
-            throw OutputError(message);
-        }
-    });
+        writer->EncodeAppendedDataOff();   // raw binary, not base64
+    } else {
+        writer->SetDataModeToBinary();     // base64 of the compressed blocks inside each DataArray
+    }
+    writer->SetCompressorTypeToZLib();
+    writer->SetHeaderTypeToUInt64();   // block sizes beyond 4 GiB for large parcel counts
+    // The pipeline reports a generic "returned failure for request" on the executive; the writer's own
+    // message and error code say what went wrong, so the executive's is captured only to keep it quiet.
+    const auto pipelineErrors = VtkErrorCapture::attachTo(writer->GetExecutive());
+    if (writer->Write() != 1 || writer->GetErrorCode() != vtkErrorCode::NoError) {
+        std::string message = fmt::format("{}: VTK could not write the file", path.string());
+        if (errors->hasError()) message += ": " + errors->message();
+        if (const unsigned long code = writer->GetErrorCode(); code != vtkErrorCode::NoError)
+            message += fmt::format(": {}", vtkErrorCode::GetStringFromErrorCode(code));
+        throw OutputError(message);
+    }
+    writeFileAtomically(path, writer->GetOutputString());
 }
 
 } // namespace
 
-void writeCellsVtu(const std::filesystem::path& path, const mesh::Mesh& mesh, const std::vector<CellField>& fields) {
+void writeCellsVtu(const std::filesystem::path& path, const mesh::Mesh& mesh, const std::vector<CellField>& fields,
+                   VtkEncoding encoding) {
     const Index nCells = mesh.nCells();
     if (mesh.cellPointOffsets.size() != static_cast<std::size_t>(nCells) + 1 ||
         mesh.cellPoints.size() != static_cast<std::size_t>(mesh.cellPointOffsets.back()))
@@ -171,11 +178,11 @@ void writeCellsVtu(const std::filesystem::path& path, const mesh::Mesh& mesh, co
     grid->SetCells(types, cells);
 
     addFields(*grid->GetCellData(), fields, nCells, "writeCellsVtu");
-    writeAtomicallyWithVtk<vtkXMLUnstructuredGridWriter>(path, *grid);
+    writeAtomicallyWithVtk<vtkXMLUnstructuredGridWriter>(path, *grid, encoding);
 }
 
 void writeParcelsVtp(const std::filesystem::path& path, const std::vector<mesh::Vec3>& positions,
-                     const std::vector<PointField>& fields) {
+                     const std::vector<PointField>& fields, VtkEncoding encoding) {
     const auto nParcels = static_cast<vtkIdType>(positions.size());
     auto parcels = vtkSmartPointer<vtkPolyData>::New();
     addPoints(*parcels, positions);
@@ -195,7 +202,7 @@ void writeParcelsVtp(const std::filesystem::path& path, const std::vector<mesh::
     parcels->SetVerts(vertices);
 
     addFields(*parcels->GetPointData(), fields, nParcels, "writeParcelsVtp");
-    writeAtomicallyWithVtk<vtkXMLPolyDataWriter>(path, *parcels);
+    writeAtomicallyWithVtk<vtkXMLPolyDataWriter>(path, *parcels, encoding);
 }
 
 } // namespace cgdem::io

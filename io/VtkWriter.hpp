@@ -1,7 +1,8 @@
 #pragma once
 // VTK XML output for ParaView: gas cells as .vtu (vtkXMLUnstructuredGridWriter) and parcels as .vtp
-// (vtkXMLPolyDataWriter), binary appended data compressed with ZLib. VTK stays an implementation detail:
-// callers hand over non-owning views of their arrays, so engine code never includes a VTK header.
+// (vtkXMLPolyDataWriter), zlib-compressed binary data, by default inline (see VtkEncoding in
+// engine/graph/CaseParams.hpp). VTK stays an implementation detail: callers hand over non-owning views of
+// their arrays, so engine code never includes a VTK header.
 // Both files are written atomically (io/AtomicFile.hpp) and failures throw OutputError.
 #include <cstdint>
 #include <filesystem>
@@ -9,6 +10,7 @@
 #include <variant>
 #include <vector>
 
+#include "engine/graph/CaseParams.hpp"
 #include "mesh/Mesh.hpp"
 
 namespace cgdem::io {
@@ -26,10 +28,11 @@ using PointField = FieldView;   // nPositions * components values
 
 // Writes the mesh points and cells (VTK_TETRA, VTK_HEXAHEDRON, VTK_WEDGE, VTK_PYRAMID; gmsh's prism node
 // order is converted to VTK's wedge order) with the given cell data.
-void writeCellsVtu(const std::filesystem::path& path, const mesh::Mesh& mesh, const std::vector<CellField>& fields);
+void writeCellsVtu(const std::filesystem::path& path, const mesh::Mesh& mesh, const std::vector<CellField>& fields,
+                   VtkEncoding encoding = VtkEncoding::Inline);
 
 // Writes parcels as one vertex cell each at `positions`, with the given point data.
 void writeParcelsVtp(const std::filesystem::path& path, const std::vector<mesh::Vec3>& positions,
-                     const std::vector<PointField>& fields);
+                     const std::vector<PointField>& fields, VtkEncoding encoding = VtkEncoding::Inline);
 
 } // namespace cgdem::io

@@ -168,12 +168,22 @@ struct PressureDropParams {
     friend bool operator==(const PressureDropParams&, const PressureDropParams&) = default;
 };
 
+// Where a file keeps its array bytes (VTK file formats, "XML File Formats": format="binary" or "appended").
+// Inline: each DataArray holds its zlib blocks as base64 text, so the whole file is well-formed XML; every
+// reader opens it. Appended: the raw blocks follow the XML in one <AppendedData> section, a quarter smaller
+// and up to a seventh faster to write (README, Output), but readers whose expat defers reparsing of large
+// tokens (expat 2.6, and Debian 12's expat 2.5.0-1+deb12u2 and later with the backported fix) parse into
+// the raw bytes and refuse the file unless their VTK turns the deferral off: ParaView 5.11 on a current
+// Debian 12 opens none of them.
+enum class VtkEncoding { Inline, Appended };
+
 struct OutputParams {
     double vtkInterval = 0.05;      // [s]; 0 = only the final state
     double statisticsFrom = 0.0;    // start of the statistics window [s]
     double probeInterval = 0.0;     // probes.csv row interval [s]; 0 = every coupling step
     double checkpointInterval = 0.0; // periodic checkpoint interval [s]; 0 = only on SIGINT/SIGTERM
     int profileBins = 0;            // axial voidage profile bins; 0 = the mesh's own z resolution
+    VtkEncoding vtkEncoding = VtkEncoding::Inline;
     std::vector<ProbeParams> probes;
     std::vector<PressureDropParams> pressureDrops;
 

@@ -44,6 +44,7 @@ namespace fs = std::filesystem;
 using cgdem::mesh::CellType;
 using cgdem::mesh::Index;
 using cgdem::mesh::Vec3;
+using cgdem::VtkEncoding;
 using namespace cgdem::io;
 
 namespace {
@@ -172,8 +173,9 @@ TEST(VtuWriter, RoundTripPointsCellsAndFieldsExactly) {
                   {{"pressure", 1, pressure.data()}, {"gas_velocity", 3, velocity.data()}, {"cluster_id", 1, cluster.data()}});
 
     const std::string text = readText(file);
-    EXPECT_NE(text.find("format=\"appended\""), std::string::npos);
-    EXPECT_NE(text.find("encoding=\"raw\""), std::string::npos);
+    // Inline base64 by default: the whole file is XML, with no raw section an XML parser could read into.
+    EXPECT_NE(text.find("format=\"binary\""), std::string::npos);
+    EXPECT_EQ(text.find("AppendedData"), std::string::npos);
     EXPECT_NE(text.find("compressor=\"vtkZLibDataCompressor\""), std::string::npos);
     EXPECT_EQ(folderEntries(folder), std::vector<std::string>{"gas_000001.vtu"}) << "temp file left behind";
 
@@ -279,8 +281,8 @@ TEST(VtuWriter, RejectsMalformedFieldsWithoutWriting) {
     EXPECT_TRUE(folderEntries(folder).empty());
 }
 
-TEST(VtpWriter, RoundTripParcelsExactly) {
-    const fs::path folder = scratch("vtp_round_trip");
+// Writes 57 parcels with values that do not survive a decimal round trip and reads them back with VTK.
+static void expectParcelsRoundTripExactly(VtkEncoding encoding, const fs::path& folder) {
     const std::size_t nParcels = 57;
     std::vector<Vec3> positions;
     std::vector<double> diameter, velocity;
@@ -293,8 +295,17 @@ TEST(VtpWriter, RoundTripParcelsExactly) {
     }
     const fs::path file = folder / "parcels_000001.vtp";
     writeParcelsVtp(file, positions,
-                    {{"diameter", 1, diameter.data()}, {"velocity", 3, velocity.data()}, {"id", 1, id.data()}});
+                    {{"diameter", 1, diameter.data()}, {"velocity", 3, velocity.data()}, {"id", 1, id.data()}},
+                    encoding);
     EXPECT_EQ(folderEntries(folder), std::vector<std::string>{"parcels_000001.vtp"});
+    const std::string text = readText(file);
+    if (encoding == VtkEncoding::Inline) {
+        EXPECT_NE(text.find("format=\"binary\""), std::string::npos);
+        EXPECT_EQ(text.find("AppendedData"), std::string::npos);
+    } else {
+        EXPECT_NE(text.find("format=\"appended\""), std::string::npos);
+        EXPECT_NE(text.find("encoding=\"raw\""), std::string::npos);
+    }
 
     const auto parcels = readVtp(file);
     ASSERT_EQ(parcels->GetNumberOfPoints(), static_cast<vtkIdType>(nParcels));
@@ -312,6 +323,13 @@ TEST(VtpWriter, RoundTripParcelsExactly) {
     EXPECT_EQ(ids->GetDataType(), VTK_TYPE_INT64);
     for (std::size_t k = 0; k < nParcels; ++k)
         EXPECT_EQ(ids->GetVariantValue(static_cast<vtkIdType>(k)).ToTypeInt64(), id[k]);
+}
+
+TEST(VtpWriter, RoundTripParcelsExactly) { expectParcelsRoundTripExactly(VtkEncoding::Inline, scratch("vtp_round_trip")); }
+
+// output.vtk_encoding = "appended" keeps the raw appended layout for readers that take it.
+TEST(VtpWriter, AppendedEncodingRoundTripsExactlyToo) {
+    expectParcelsRoundTripExactly(VtkEncoding::Appended, scratch("vtp_round_trip_appended"));
 }
 
 TEST(VtpWriter, NoParcelsIsAValidEmptyFile) {
