@@ -4,6 +4,8 @@
 #include <cmath>
 #include <iostream>
 
+#include <unistd.h>
+
 #include <fmt/format.h>
 #include <spdlog/sinks/basic_file_sink.h>
 #include <spdlog/spdlog.h>
@@ -21,10 +23,12 @@
 #include "io/Progress.hpp"
 #include "io/PvdSeries.hpp"
 #include "io/RunReport.hpp"
+#include "io/RunResults.hpp"
 #include "io/RunStatistics.hpp"
 #include "io/StopSignal.hpp"
 #include "io/SummaryJson.hpp"
 #include "io/VtkWriter.hpp"
+#include "mesh/InputError.hpp"
 
 namespace cgdem::io {
 
@@ -141,18 +145,23 @@ RunResult runCase(const CaseParams& caseParams, const RunOptions& options) {
     if (!options.restartFrom.empty()) {
         const CheckpointInfo info = readCheckpoint(options.restartFrom, state, physics);
         result.restartStep = info.step;
-        logger->info("restarted from {} at step {} (t = {} s)", options.restartFrom.string(), info.step, info.time);
+        logger->info("restarted from {} at step {} (t = {:.9g} s)", options.restartFrom.string(), info.step, info.time);
+        // An end before the checkpoint would run nothing and say nothing; half a step absorbs round-off.
+        if (params.time.end < info.time - 0.5 * stepping.couplingDt)
+            throw InputError(fmt::format("--restart {}: the checkpoint is at t = {:.9g} s, after the run's end {:.9g} s "
+                                         "(--end or time.end): nothing to run; give --end after {:.9g} s",
+                                         options.restartFrom.string(), info.time, params.time.end, info.time));
         if (std::filesystem::exists(pvdPath)) {
             pvd.emplace(PvdSeries::load(pvdPath));
             pvd->dropAfter(info.time);
         } else {
             pvd.emplace(pvdPath);
         }
-        csv.emplace(ProbesCsv::resume(csvPath, sampler.columns(), info.time));
+        csv.emplace(ProbesCsv::resume(csvPath, sampler.csvColumns(), info.time));
     } else {
         pvd.emplace(pvdPath);
         writeSnapshot(state, result.outDir, counters.nextSnapshot++, 0.0, params.output.vtkEncoding, *pvd);
-        csv.emplace(csvPath, sampler.columns());
+        csv.emplace(csvPath, sampler.csvColumns());
         csv->append(0.0, sampleProbes(0.0));
     }
 
@@ -160,11 +169,28 @@ RunResult runCase(const CaseParams& caseParams, const RunOptions& options) {
         const auto path = checkpointPath(result.outDir, nextCheckpointSlot++);
         writeCheckpoint(path, state, physics);
         result.lastCheckpoint = path;
-        logger->info("checkpoint {} at step {} (t = {} s)", path.string(), state.step, state.time);
+        logger->info("checkpoint {} at step {} (t = {:.9g} s)", path.string(), state.step, state.time);
     };
 
+    // What the run itself can tell before it starts; the subsystems add theirs at the end (state.warnings).
+    std::vector<std::string> warnings;
+    if (params.output.statisticsFrom >= params.time.end)
+        warnings.push_back(fmt::format("output.statistics_from = {:.6g} s is not before the run's end {:.6g} s (--end or "
+                                       "time.end): no statistics window, so no pressure statistics, bed height or "
+                                       "voidage profile; run past it or set output.statistics_from earlier",
+                                       params.output.statisticsFrom, params.time.end));
+    for (const auto& warning : warnings) {
+        logger->warn("{}", warning);
+        if (!options.quiet) std::cerr << "warning: " << warning << "\n";
+    }
     const StopSignal stop;
-    Progress progress(state.time, params.time.end, ProgressOptions{options.quiet});
+    // Redrawn on the terminal; into a file or pipe (a batch job's stdout), plain lines on stdout at the
+    // interval. log.txt gets the same plain lines whatever the terminal shows.
+    std::FILE* display = ::isatty(::fileno(stdout)) ? stderr : stdout;
+    Progress progress(state.time, params.time.end,
+                      ProgressOptions{.quiet = options.quiet, .logInterval_s = options.progressInterval_s}, display);
+    Progress logged(state.time, params.time.end, options.progressInterval_s,
+                    [&](const std::string& line) { logger->info("progress {}", line); });
     const long lastStep = std::llround(params.time.end / stepping.couplingDt);
     while (state.step < lastStep) {
         const double previous = state.time;
@@ -184,13 +210,15 @@ RunResult runCase(const CaseParams& caseParams, const RunOptions& options) {
             checkpoint();
         }
         progress.update(now, state.step, simulation.demSteps());
+        logged.update(now, state.step, simulation.demSteps());
         if (result.stopSignal != 0) {
-            logger->info("stopped by signal {} after step {} (t = {} s)", result.stopSignal, state.step, now);
+            logger->info("stopped by signal {} after step {} (t = {:.9g} s)", result.stopSignal, state.step, now);
             break;
         }
     }
     if (state.step == lastStep && result.lastCheckpoint.empty()) checkpoint();   // restart at the end: nothing stepped
     progress.finish();
+    logged.finish();
     result.steps = state.step;
     result.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wallStart).count();
 
@@ -199,10 +227,20 @@ RunResult runCase(const CaseParams& caseParams, const RunOptions& options) {
     statistics.writeTo(summary, sampler.pressureColumns(), profile ? profile->z() : std::vector<double>{});
     if (result.restartStep >= 0) summary.set("restart.from_step", result.restartStep);
     if (result.stopSignal != 0) summary.set("interrupted.signal", result.stopSignal);
+    for (const auto& warning : state.warnings)
+        if (std::string sentence = warning(); !sentence.empty()) {
+            logger->warn("{}", sentence);   // the run's own were logged when it started
+            warnings.push_back(std::move(sentence));
+        }
+    const nlohmann::json results = runResults(params, *mesh, state, summary, csvPath, warnings);
+    summary.set("results", results);
+    summary.set("warnings", warnings);
     summary.write(result.outDir / "summary.json");
     const std::string table = formatProfileTable(report);
     logger->info("\n{}", table);
-    if (!options.quiet) std::cout << table << std::flush;
+    const std::string block = formatRunResults(results);
+    logger->info("\n{}", block);
+    if (!options.quiet) std::cout << table << block << std::flush;
     return result;
 }
 

@@ -25,6 +25,7 @@ struct RunOptions {
     std::optional<double> endTime;            // --end overrides [time] end
     std::filesystem::path outDir;             // empty = out/<case name>
     bool quiet = false;
+    double progressInterval_s = 30.0;         // plain progress lines (batch stdout, log.txt) every this many wall s; 0: none
     std::filesystem::path restartFrom;       // --restart FILE; empty = start at t = 0
     // The effects to build the scene from; null = the effects linked into this program (tests pass their own).
     const graph::EffectRegistry* registry = nullptr;

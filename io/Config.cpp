@@ -462,6 +462,7 @@ GasParams readGas(Section& section) {
     gas.density = section.take<double>("density");
     gas.viscosity = section.take<double>("viscosity");
     gas.dt = section.take<double>("dt");
+    gas.forceDt = section.take<bool>("force_dt");
     gas.turbulence = section.take<std::string>("turbulence");
     gas.turbulenceIntensity = section.take<double>("turbulence_intensity");
     gas.turbulenceLengthScale = section.take<double>("turbulence_length_scale");
@@ -496,6 +497,7 @@ ParticleParams readParticles(Section& section, std::vector<Section>& classSectio
     particles.count = section.take<long long>("count");
     particles.countOf = section.take<std::string>("count_of");
     particles.fill = section.take<std::string>("fill");
+    particles.fillWhere = section.whereKey("fill");
     particles.fillPattern = section.take<std::string>("fill_pattern");
     particles.fillSolidsFraction = section.take<double>("fill_solids_fraction");
     particles.contact = section.take<std::string>("contact");
@@ -741,7 +743,8 @@ Values boundaryValues(const BoundaryParams& boundary) {
 }
 
 Values gasValues(const GasParams& gas) {
-    return {{"density", gas.density}, {"viscosity", gas.viscosity}, {"dt", gas.dt}, {"turbulence", gas.turbulence},
+    return {{"density", gas.density}, {"viscosity", gas.viscosity}, {"dt", gas.dt}, {"force_dt", gas.forceDt},
+            {"turbulence", gas.turbulence},
             {"turbulence_intensity", gas.turbulenceIntensity}, {"turbulence_length_scale", gas.turbulenceLengthScale},
             {"momentum_model", gas.momentumModel}, {"voidage", gas.voidage},
             {"convection", gas.convection}, {"gradient", gas.gradient},

@@ -136,7 +136,11 @@ std::vector<SectionSchema> buildSchema() {
     sections.push_back({"gas", SectionKind::Table, false, "Gas phase; absent = no gas (pure DEM).",
         {key("density", VT::Float, 1.184, positive(), "kg/m3", "Gas density."),
          key("viscosity", VT::Float, 1.855e-5, positive(), "Pa s", "Dynamic viscosity."),
-         key("dt", VT::Float, 5e-5, positive(), "s", "Gas time step."),
+         key("dt", VT::Float, 5e-5, positive(), "s",
+             "Gas time step. Refused when the inlet Courant number (superficial inlet speed x dt / the mean "
+             "cell size) exceeds 1, unless force_dt; a run warns when a cell's Courant number exceeds 2.5 "
+             "(README, Plausibility checks)."),
+         key("force_dt", VT::Boolean, false, {}, "", "Accept a gas dt whose inlet Courant number exceeds 1."),
          key("turbulence", VT::String, std::string("laminar"), oneOf({"laminar", "realizable_k_epsilon"}), "",
              "Turbulence model: laminar (no turbulence fields), or the realizable k-epsilon model of Shih et al. (1995) in volume-averaged form with standard wall functions (Launder and Spalding 1974) on walls: wall-adjacent cell centres best at 30 < y+ < 200 (below y+ = 11.225 the wall shear is laminar). Adds the k, dissipation and turbulent_viscosity fields."),
          key("turbulence_intensity", VT::Float, 0.05, range(above(0.0), atMost(1.0)), "-",

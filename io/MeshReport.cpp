@@ -68,12 +68,15 @@ void reportMesh(const std::filesystem::path& caseOrMesh, const MeshReportOptions
 
     const std::filesystem::path outDir = options.outDir.empty() ? std::filesystem::path("out") / name : options.outDir;
     createOutputFolder(outDir);
-    writeCellsVtu(outDir / "mesh.vtu", mesh,
+    // A mesh of another size than the case's is named for its size, so it never replaces the mesh.vtu of
+    // the case's own mesh in the same folder.
+    const std::string vtuName = options.size > 0.0 ? fmt::format("mesh_size_{:g}.vtu", options.size) : "mesh.vtu";
+    writeCellsVtu(outDir / vtuName, mesh,
                   {{"volume", 1, mesh.cellVolumes.data()},
                    {"non_orthogonality", 1, quality.cellNonOrthogonality.data()},
                    {"aspect_ratio", 1, quality.cellAspectRatio.data()},
                    {"cluster_id", 1, clusters.clusterOfCell.data()}});
-    j["vtu"] = (outDir / "mesh.vtu").string();
+    j["vtu"] = (outDir / vtuName).string();
 
     if (options.json) {
         out << j.dump(2) << "\n";
@@ -96,7 +99,7 @@ void reportMesh(const std::filesystem::path& caseOrMesh, const MeshReportOptions
                        mesh::cellBandwidth(mesh));
     out << fmt::format("  cell clusters {} (mean {:.2f} cells, target {:.2f})\n", clusters.clusterCount,
                        double(mesh.nCells()) / clusters.clusterCount, mesh::cellsPerCluster(mesh, clusterTarget));
-    out << "  wrote " << (outDir / "mesh.vtu").string() << "\n";
+    out << "  wrote " << (outDir / vtuName).string() << "\n";
 }
 
 } // namespace cgdem::io

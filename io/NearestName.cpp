@@ -34,7 +34,29 @@ std::optional<std::string> nearestName(const std::string& word, const std::vecto
             best = candidate;
         }
     }
-    return best;
+    if (best || word.size() < 3) return best;
+    // A shortened name ("scale" for "scale_factor", "interval" for "vtk_interval"): the one candidate of
+    // which the word is a whole '_'-separated part, or a prefix.
+    auto abbreviates = [&](const std::string& candidate) {
+        std::string lower;
+        for (char c : candidate) lower += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+        std::string w;
+        for (char c : word) w += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+        if (lower.rfind(w, 0) == 0) return true;
+        for (std::size_t start = 0; start <= lower.size();) {
+            const std::size_t end = std::min(lower.find('_', start), lower.size());
+            if (lower.compare(start, end - start, w) == 0) return true;
+            start = end + 1;
+        }
+        return false;
+    };
+    std::optional<std::string> only;
+    for (const auto& candidate : candidates) {
+        if (!abbreviates(candidate)) continue;
+        if (only) return std::nullopt;   // ambiguous: no guess
+        only = candidate;
+    }
+    return only;
 }
 
 } // namespace cgdem::io

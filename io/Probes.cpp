@@ -169,4 +169,10 @@ std::vector<double> VoidageProfile::sample(std::span<const double> voidage) cons
     return sums;
 }
 
+std::vector<std::string> ProbeSampler::csvColumns() const {
+    std::vector<std::string> out = columns_;
+    for (std::size_t k = 0; k < pressureColumns_.size() && k < out.size(); ++k) out[k] += "_pa";
+    return out;
+}
+
 } // namespace cgdem::io

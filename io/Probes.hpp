@@ -47,6 +47,9 @@ public:
 
     // Names of the columns that are pressures (probes and drops), for summary.json "pressure".
     const std::vector<std::string>& pressureColumns() const { return pressureColumns_; }
+    // The probes.csv header after "time_s": the columns with their unit, pressures as NAME_pa (the other
+    // columns carry it in their names already).
+    std::vector<std::string> csvColumns() const;
 
 private:
     const graph::SimulationState& state_;

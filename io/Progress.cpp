@@ -56,6 +56,12 @@ Progress::Progress(double startTime_s, double endTime_s, Mode mode, double inter
       simTime_s_(startTime_s),
       lastSimTime_s_(startTime_s) {}
 
+Progress::Progress(double startTime_s, double endTime_s, double interval_s, LineSink sink, Clock::time_point wallStart)
+    : Progress(startTime_s, endTime_s, sink ? Mode::Log : Mode::Silent, interval_s, nullptr, wallStart) {
+    sink_ = std::move(sink);
+    if (interval_s <= 0.0) mode_ = Mode::Silent;
+}
+
 Progress::~Progress() {
     // A destructor must not throw; printing a line end is all that is at stake.
     if (!finished_) finish();
@@ -109,6 +115,9 @@ void Progress::print(bool final) {
         std::fprintf(stream_, "\r%s%*s%s", text.c_str(), static_cast<int>(padding), "", final ? "\n" : "");
         lineOpen_ = !final;
         lastLineLength_ = text.size();
+    } else if (sink_) {
+        sink_(text);
+        return;
     } else {
         std::fprintf(stream_, "%s\n", text.c_str());
     }

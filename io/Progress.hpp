@@ -1,11 +1,14 @@
 #pragma once
 // The progress line of `cgdem run`: simulated time against the end time, gas and DEM steps per second and
 // the estimated time left. On a terminal it redraws one line in place (carriage return) at most a few times
-// a second; into a file or pipe (batch jobs, CI logs) it prints nothing, or a plain line every few seconds
-// if asked, so logs are not flooded with carriage returns.
+// a second; into a file or pipe (batch jobs, nohup, cluster queues) it prints a plain line every
+// logInterval_s of wall time (30 s by default), flushed at once, so a slow run can be told from a hung one
+// without flooding the log with carriage returns. A Progress with a line sink hands the same lines to a
+// log (the run's log.txt) instead of a stream.
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
+#include <functional>
 #include <string>
 
 namespace cgdem::io {
@@ -13,7 +16,7 @@ namespace cgdem::io {
 struct ProgressOptions {
     bool quiet = false;              // --quiet: never print
     double redrawInterval_s = 0.25;  // terminal: at most ~4 redraws per second
-    double logInterval_s = 0.0;      // not a terminal: one line per this many seconds; 0 prints nothing
+    double logInterval_s = 30.0;     // not a terminal: one line per this many seconds; 0 prints nothing
 };
 
 class Progress {
@@ -25,6 +28,10 @@ public:
     Progress(double startTime_s, double endTime_s, ProgressOptions options = {}, std::FILE* stream = stderr);
     // Explicit mode and interval, e.g. to show a redrawn line on a stream that is not a terminal.
     Progress(double startTime_s, double endTime_s, Mode mode, double interval_s, std::FILE* stream,
+             Clock::time_point wallStart = Clock::now());
+    // Plain lines every interval_s, handed to `sink` (without a line end) instead of printed.
+    using LineSink = std::function<void(const std::string&)>;
+    Progress(double startTime_s, double endTime_s, double interval_s, LineSink sink,
              Clock::time_point wallStart = Clock::now());
     Progress(const Progress&) = delete;
     Progress& operator=(const Progress&) = delete;
@@ -54,6 +61,7 @@ private:
     Mode mode_;
     Clock::duration interval_;
     std::FILE* stream_;
+    LineSink sink_;
 
     Clock::time_point wallStart_;
     Clock::time_point lastPrint_;

@@ -5,6 +5,8 @@
 
 #include <chrono>
 #include <cmath>
+#include <functional>
+#include <thread>
 #include <fcntl.h>
 #include <fstream>
 #include <iostream>
@@ -37,8 +39,10 @@ std::string safeName(const std::string& text) {
 
 // Starts argv[0] (searched in PATH) with stdout and stderr into files, waits, returns the exit code
 // (128 + signal if it was killed by one, 127 if it could not be started).
+// `whileRunning`, when given, is called about every 0.2 s until the child ends.
 int spawnAndWait(const std::vector<std::string>& args, const std::filesystem::path& stdoutFile,
-                 const std::filesystem::path& stderrFile, const std::vector<std::string>& extraEnvironment = {}) {
+                 const std::filesystem::path& stderrFile, const std::vector<std::string>& extraEnvironment = {},
+                 const std::function<void()>& whileRunning = {}) {
     posix_spawn_file_actions_t actions;
     posix_spawn_file_actions_init(&actions);
     posix_spawn_file_actions_addopen(&actions, 1, stdoutFile.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
@@ -57,8 +61,15 @@ int spawnAndWait(const std::vector<std::string>& args, const std::filesystem::pa
     posix_spawn_file_actions_destroy(&actions);
     if (started != 0) return 127;
     int status = 0;
-    while (waitpid(child, &status, 0) < 0)
-        if (errno != EINTR) return 127;
+    for (;;) {
+        const pid_t done = waitpid(child, &status, whileRunning ? WNOHANG : 0);
+        if (done == child) break;
+        if (done < 0 && errno != EINTR) return 127;
+        if (done == 0) {
+            whileRunning();
+            std::this_thread::sleep_for(std::chrono::milliseconds(200));
+        }
+    }
     if (WIFEXITED(status)) return WEXITSTATUS(status);
     if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
     return 127;
@@ -131,8 +142,11 @@ std::string formatOptional(const std::optional<double>& value, const char* forma
 }
 
 // Draws each error column of study.csv against wall time. Written next to the tables so it can be re-run.
-constexpr const char* kPlotScript = R"PY(# Plots each error column of a cgdem study.csv against wall time (written by `cgdem study`).
-import csv, sys
+constexpr const char* kPlotScript = R"PY(# Plots the errors of a cgdem study.csv against wall time (written by `cgdem study`): one panel for the
+# means (bed height, pressures, the voidage profile's L2 difference), one for the fluctuations (RMS of h,
+# std of the pressures); a quantity whose reference is within its noise ("n/a") is left out. Log axes where
+# the values span more than a decade; each point is labelled with its variant.
+import csv, math, sys
 import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
@@ -140,23 +154,51 @@ import matplotlib.pyplot as plt
 table, image = sys.argv[1], sys.argv[2]
 with open(table, newline="") as f:
     rows = [r for r in csv.DictReader(f) if r["status"] == "ok"]
-errors = [c for c in (rows[0].keys() if rows else []) if c.endswith("_rel") or c.endswith("_l2")]
-fig, ax = plt.subplots(figsize=(7, 4.5))
-for column in errors:
-    points = [(float(r["wall_time_s"]), float(r[column]), r["variant"]) for r in rows if r[column] != ""]
-    if not points:
-        continue
-    points.sort()
-    ax.plot([p[0] for p in points], [p[1] for p in points], "o-", label=column)
-for r in rows:
-    ax.annotate(r["variant"], (float(r["wall_time_s"]), 0.0), textcoords="offset points", xytext=(0, -14),
-                fontsize=7, ha="center", rotation=20)
-ax.set_xlabel("wall time [s]")
-ax.set_ylabel("error against the reference (relative; voidage profile: L2)")
-ax.set_title("what accuracy costs in time")
-ax.grid(True, alpha=0.3)
-if errors:
-    ax.legend(fontsize=8)
+columns = [c for c in (rows[0].keys() if rows else []) if c.endswith("_rel") or c.endswith("_l2")]
+
+def number(text):
+    try:
+        value = float(text)
+    except ValueError:
+        return None
+    return value if math.isfinite(value) else None
+
+def fluctuation(column):
+    return column.endswith("_std_rel") or column.endswith("_rms_rel")
+
+fig, panels = plt.subplots(1, 2, figsize=(11, 5.4), sharex=True)
+titles = ("means", "fluctuations")
+for panel, title in zip(panels, titles):
+    chosen = [c for c in columns if fluctuation(c) == (title == "fluctuations")]
+    values = []
+    for column in chosen:
+        points = sorted((number(r["wall_time_s"]), number(r[column]), r["variant"]) for r in rows
+                        if number(r["wall_time_s"]) is not None and number(r[column]) is not None)
+        points = [p for p in points if p[1] > 0]   # the reference itself has error 0
+        if not points:
+            continue
+        name = column[:-4] if column.endswith("_rel") else column
+        panel.plot([p[0] for p in points], [p[1] for p in points], "o-", label=name)
+        values += [p[1] for p in points]
+    for r in rows:
+        wall = number(r["wall_time_s"])
+        if wall is not None:
+            panel.axvline(wall, color="0.85", lw=0.8, zorder=0)
+            panel.annotate(r["variant"] + (" (ref)" if r.get("reference") == "yes" else ""), (wall, 0.0),
+                           xycoords=("data", "axes fraction"), xytext=(2, 4), textcoords="offset points",
+                           fontsize=7, rotation=90, va="bottom", ha="left", color="0.35")
+    if values and max(values) / min(values) > 10:
+        panel.set_yscale("log")
+    walls = [number(r["wall_time_s"]) for r in rows if number(r["wall_time_s"])]
+    if walls and max(walls) / min(walls) > 10:
+        panel.set_xscale("log")
+    panel.set_title(title)
+    panel.set_xlabel("wall time [s]")
+    panel.set_ylabel("error relative to the reference" + (" (voidage profile: L2)" if title == "means" else ""))
+    panel.grid(True, alpha=0.3)
+    if panel.get_legend_handles_labels()[0]:
+        panel.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=3, frameon=False)
+fig.suptitle("what accuracy costs in time")
 fig.tight_layout()
 fig.savefig(image, dpi=120)
 )PY";
@@ -214,12 +256,26 @@ VariantRunner childProcessRunner(const StudyOptions& options) {
         std::vector<std::string> args{options.executable.string(), "run", options.casePath.string()};
         for (const auto& o : options.overrides) args.insert(args.end(), {"--set", o});
         for (const auto& [key, value] : variant.settings) args.insert(args.end(), {"--set", key + "=" + value});
-        args.insert(args.end(), {"--out", outDir.string(), "--quiet"});
+        // The child's stdout is a file: plain progress lines at the interval (io/Progress.hpp).
+        args.insert(args.end(), {"--out", outDir.string(), "--progress-interval", fmt::format("{}", options.progressInterval_s)});
         if (options.endTime) args.insert(args.end(), {"--end", fmt::format("{}", *options.endTime)});
         if (options.threads > 0) args.insert(args.end(), {"--threads", std::to_string(options.threads)});
         VariantOutcome outcome;
         const auto start = std::chrono::steady_clock::now();
-        outcome.exitCode = spawnAndWait(args, outDir / "stdout.txt", outDir / "stderr.txt");
+        // The running variant's latest progress line, as the study's own output, each time a new one appears.
+        std::string shown;
+        auto showProgress = [&] {
+            if (options.quiet || options.progressInterval_s <= 0.0) return;
+            std::ifstream in(outDir / "stdout.txt");
+            std::string line, latest;
+            while (std::getline(in, line))
+                if (line.rfind("t ", 0) == 0) latest = line;
+            if (latest.empty() || latest == shown) return;
+            shown = latest;
+            std::cout << fmt::format("\n    {}: {}", variant.label, latest) << std::flush;
+        };
+        outcome.exitCode = spawnAndWait(args, outDir / "stdout.txt", outDir / "stderr.txt", {}, showProgress);
+        if (!shown.empty()) std::cout << "\n   " << std::flush;
         outcome.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         if (outcome.exitCode != 0) {
             outcome.message = lastLine(outDir / "stderr.txt");
@@ -297,23 +353,40 @@ StudyResult runStudy(const StudyOptions& options, const VariantRunner& givenRunn
 
     // The error columns are those the reference has.
     const std::optional<SummaryJson>& ref = rows[referenceIndex].summary;
+    // Each quantity: its absolute value (column `absolute`, with its unit) and its error against the
+    // reference (`column`), unless the reference's magnitude is within its own noise (two standard errors of
+    // the quantity's mean in the reference run (summary.json "results"), where a relative error says nothing.
     struct Quantity {
-        std::string column;
-        std::function<std::optional<double>(const SummaryJson&)> value;
+        std::string column, absolute;
+        std::function<std::optional<double>(const SummaryJson&)> value, noise;
     };
     std::vector<Quantity> quantities;
     if (ref) {
-        auto scalar = [&](std::string column, std::vector<std::string> keys) {
-            if (number(*ref, keys)) quantities.push_back({std::move(column), [keys](const SummaryJson& s) { return number(s, keys); }});
+        auto scalar = [&](std::string column, std::string absolute, std::vector<std::string> keys, std::vector<std::string> noiseKeys) {
+            if (number(*ref, keys))
+                quantities.push_back({std::move(column), std::move(absolute), [keys](const SummaryJson& s) { return number(s, keys); },
+                                      [noiseKeys](const SummaryJson& s) { return number(s, noiseKeys); }});
         };
-        scalar("h_mean_rel", {"bed", "mean_height_m"});
-        scalar("h_rms_rel", {"bed", "rms_height_m"});
+        const std::vector<std::string> heightNoise{"results", "bed", "height", "standard_error_m"};
+        scalar("h_mean_rel", "h_mean_m", {"bed", "mean_height_m"}, heightNoise);
+        scalar("h_rms_rel", "h_rms_m", {"bed", "rms_height_m"}, heightNoise);
         if (ref->document().contains("pressure") && ref->document().at("pressure").is_object())
             for (const auto& [name, entry] : ref->document().at("pressure").items()) {
-                scalar(name + "_mean_rel", {"pressure", name, "mean_pa"});
-                scalar(name + "_std_rel", {"pressure", name, "std_pa"});
+                const bool drop = ref->document().contains("results") && ref->document().at("results").contains("pressure_drops") &&
+                                  ref->document().at("results").at("pressure_drops").contains(name);
+                const std::vector<std::string> noise{"results", drop ? "pressure_drops" : "pressure_taps", name, "standard_error_pa"};
+                scalar(name + "_mean_rel", name + "_mean_pa", {"pressure", name, "mean_pa"}, noise);
+                scalar(name + "_std_rel", name + "_std_pa", {"pressure", name, "std_pa"}, noise);
             }
     }
+    // A pressure of the reference below 1e-4 of its largest mean pressure (a tap at the outlet's fixed
+    // pressure) is solver noise whatever its standard error says.
+    double largestPressure = 0.0;
+    if (ref && ref->document().contains("pressure") && ref->document().at("pressure").is_object())
+        for (const auto& [name, entry] : ref->document().at("pressure").items())
+            if (entry.contains("mean_pa") && entry.at("mean_pa").is_number())
+                largestPressure = std::max(largestPressure, std::abs(entry.at("mean_pa").get<double>()));
+    auto negligible = [&](const Quantity& q) { return q.absolute.ends_with("_pa") ? 1e-4 * largestPressure : 0.0; };
     const bool profile = ref && profileDifference(*ref, *ref).has_value();
     auto wallOf = [](const Row& r) {
         if (r.summary) if (auto w = number(*r.summary, {"wall_time_s"})) return *w;
@@ -321,7 +394,10 @@ StudyResult runStudy(const StudyOptions& options, const VariantRunner& givenRunn
     };
 
     std::vector<std::string> header{"variant", "status", "parcels", "dt_dem_s", "wall_time_s", "speed_up"};
-    for (const auto& q : quantities) header.push_back(q.column);
+    for (const auto& q : quantities) {
+        header.push_back(q.absolute);
+        header.push_back(q.column);
+    }
     if (profile) header.push_back("voidage_l2");
     std::vector<std::vector<std::string>> table;
     for (std::size_t k = 0; k < rows.size(); ++k) {
@@ -334,8 +410,11 @@ StudyResult runStudy(const StudyOptions& options, const VariantRunner& givenRunn
             cells.push_back(fmt::format("{:.4g}", wallOf(r)));
             cells.push_back(ref ? fmt::format("{:.4g}", wallOf(rows[referenceIndex]) / wallOf(r)) : "");
             for (const auto& q : quantities) {
-                const auto v = q.value(*r.summary), w = q.value(*ref);
-                cells.push_back(v && w ? fmt::format("{:.6g}", relativeError(*v, *w)) : "");
+                const auto v = q.value(*r.summary), w = q.value(*ref), noise = q.noise(*ref);
+                cells.push_back(v ? fmt::format("{:.6g}", *v) : "");
+                if (!v || !w) cells.push_back("");
+                else if ((noise && std::abs(*w) <= 2.0 * *noise) || std::abs(*w) < negligible(q)) cells.push_back("n/a (reference ≈ noise)");
+                else cells.push_back(fmt::format("{:.6g}", relativeError(*v, *w)));
             }
             if (profile) cells.push_back(formatOptional(profileDifference(*r.summary, *ref)));
         } else {
@@ -345,9 +424,13 @@ StudyResult runStudy(const StudyOptions& options, const VariantRunner& givenRunn
     }
     // The label's "(reference)" marker stays out of the csv, which says it in its own column instead.
     std::string csv = fmt::format("{},reference\n", fmt::join(header, ","));
-    std::string md = fmt::format("# Study of {}\n\nReference: {}. Errors are relative to the reference "
-                                 "(|x - x_ref| / |x_ref|); voidage_l2 is the RMS difference of the axial voidage "
-                                 "profiles; speed_up = reference wall time / wall time.\n\n",
+    std::string md = fmt::format("# Study of {}\n\nReference: {}. Each quantity is given as its value (h: bed height "
+                                 "[m], pressures [Pa]) and its error relative to the reference (|x - x_ref| / |x_ref|, "
+                                 "columns _rel); a relative error is \"n/a\" where the reference's value is within its "
+                                 "own noise: within two standard errors of its mean (batch means), or, for a pressure, "
+                                 "below 1e-4 of the largest mean pressure. voidage_l2 is the RMS "
+                                 "difference of the axial voidage profiles; speed_up = reference wall time / wall "
+                                 "time.\n\n",
                                  options.casePath.string(), variants[referenceIndex].label);
     md += "| " + fmt::format("{}", fmt::join(header, " | ")) + " |\n|" ;
     for (std::size_t c = 0; c < header.size(); ++c) md += c < 2 ? " --- |" : " ---: |";

@@ -63,9 +63,12 @@ struct StudyOptions {
     int threads = 0;                      // passed as --threads when > 0
     std::filesystem::path executable = "/proc/self/exe";
     bool quiet = false;                   // no per-variant lines on stdout
+    double progressInterval_s = 30.0;     // the running variant's progress line every this many wall s; 0: none
 };
 
-// The runner that starts `executable run CASE --set ... --out DIR --quiet` and waits for it.
+// The runner that starts `executable run CASE --set ... --out DIR --progress-interval S` (stdout and
+// stderr into the variant's folder) and waits for it, printing the variant's latest progress line on stdout
+// every progressInterval_s unless quiet.
 VariantRunner childProcessRunner(const StudyOptions& options);
 
 struct StudyResult {

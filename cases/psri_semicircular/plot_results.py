@@ -22,8 +22,8 @@ def main():
     for label, _, rows in data:
         rows = [r for r in rows if float(r["time_s"]) >= 0.05]   # past the first steps' start-up pulse
         t = [float(r["time_s"]) for r in rows]
-        top.plot(t, [float(r["total"]) for r in rows], lw=0.6, label=label)
-        bottom.plot(t, [float(r["in_bed"]) for r in rows], lw=0.6, label=label)
+        top.plot(t, [float(r["total_pa"]) for r in rows], lw=0.6, label=label)
+        bottom.plot(t, [float(r["in_bed_pa"]) for r in rows], lw=0.6, label=label)
     top.set_ylabel("total drop h0 - top [Pa]")
     bottom.set_ylabel("in-bed drop h0 - h0.9144 [Pa]")
     bottom.set_xlabel("time [s]")

@@ -43,7 +43,7 @@ def main():
     for label, _, rows in data:
         t = [float(r["time_s"]) for r in rows]
         top.plot(t, [float(r["bed_height_m"]) * 1e3 for r in rows], lw=0.8, label=label)
-        bottom.plot(t, [float(r["bed"]) for r in rows], lw=0.8, label=label)
+        bottom.plot(t, [float(r["bed_pa"]) for r in rows], lw=0.8, label=label)
     top.set_ylabel("h_p [mm]")
     bottom.set_ylabel("bed pressure drop [Pa]")
     bottom.set_xlabel("time [s]")

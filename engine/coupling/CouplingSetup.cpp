@@ -1,5 +1,7 @@
 #include "engine/coupling/CouplingSetup.hpp"
 
+#include <fmt/format.h>
+
 #include <istream>
 #include <ostream>
 #include <stdexcept>
@@ -48,6 +50,15 @@ CouplingSystem& couplingSystemOf(const CaseParams& params, graph::SimulationStat
     };
     state.instabilityCauses.push_back([&coupling, &dem] { return coupling.instabilityCause(dem.parcels); });
     state.summaryValues["coupling.min_voidage_unclamped"] = [&coupling] { return coupling.minVoidageSeen(); };
+    // A clamped cell's drag and continuity see the floor, not its parcels: any changes the answer there.
+    state.warnings.push_back([&coupling, floor = params.coupling.minVoidage]() -> std::string {
+        if (coupling.clampedCellsTotal() == 0) return {};
+        return fmt::format("coupling.min_voidage = {:g}: the parcels' voidage fell below the floor in {} cell-steps "
+                           "(lowest {:.4g}), where drag and continuity see the floor instead of the parcels: parcels "
+                           "as large as their cells want coupling.smoothing = \"cell_clusters\" (or \"diffusion\"), "
+                           "an overlapping start a settled fill, a soft contact a stiffer particles.youngs_modulus",
+                           floor, coupling.clampedCellsTotal(), coupling.minVoidageSeen());
+    });
     // |charged to the gas + received by the parcels| over the run, relative to the summed predicted impulses.
     state.summaryValues["coupling.drag_momentum_mismatch"] = [&coupling] {
         const double scale = coupling.momentumScale();

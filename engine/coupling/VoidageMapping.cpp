@@ -128,9 +128,14 @@ std::vector<double> voidageOf(const mesh::Mesh& mesh, const std::vector<double>&
 }
 
 long long clampVoidage(std::vector<double>& voidage, double minVoidage) {
+    // A cell that spreadExcess filled to the floor comes out a rounding error below it (1 - (1 - ε) V / V):
+    // set to the floor, but not counted, so the count is of cells whose parcels really exceed it.
+    const double roundingBand = 1e-12;
     long long clamped = 0;
-    for (double& e : voidage)
-        if (e < minVoidage) { e = minVoidage; ++clamped; }
+    for (double& e : voidage) {
+        if (e < minVoidage - roundingBand) ++clamped;
+        if (e < minVoidage) e = minVoidage;
+    }
     return clamped;
 }
 

@@ -45,7 +45,8 @@ long long spreadExcess(const mesh::Mesh& mesh, std::vector<double>& solids, doub
 
 // ε_k = 1 − S_k / V_k.
 std::vector<double> voidageOf(const mesh::Mesh& mesh, const std::vector<double>& solids);
-// Clamps ε ≥ ε_min in place; returns the number of clamped cells.
+// Clamps ε ≥ ε_min in place; returns the number of cells more than a rounding error below ε_min (a cell that
+// spreadExcess filled to the floor is not one).
 long long clampVoidage(std::vector<double>& voidage, double minVoidage);
 
 } // namespace cgdem::coupling

@@ -1,6 +1,8 @@
 #include "engine/dem/DemSetup.hpp"
 
 #include <cmath>
+#include <algorithm>
+#include <random>
 #include <regex>
 
 #include <fmt/format.h>
@@ -90,10 +92,38 @@ void fillFromParams(DemSystem& dem, const CaseParams& params, const mesh::Mesh& 
         }
         return true;
     };
-    if (particles.fillPattern == "lattice")
-        fillLattice(dem, box, diameters, particles.fillSolidsFraction, particles.seed, inside);
-    else
-        fillBox(dem, box, diameters, particles.seed, 200, inside);
+    std::string where = particles.fillWhere;
+    if (!where.empty()) where += where.back() == ':' ? " " : ": ";
+    const bool isBox = particles.fill.find("box") != std::string::npos;
+    const std::string region = isBox ? fmt::format("the box clipped to the mesh's bounds, [{:.4g}, {:.4g}, {:.4g}] - [{:.4g}, {:.4g}, {:.4g}] m",
+                                                   box.lower.x(), box.lower.y(), box.lower.z(), box.upper.x(), box.upper.y(), box.upper.z())
+                                     : fmt::format("the mesh below z = {:.4g} m", box.upper.z());
+    try {
+        if (particles.fillPattern == "lattice")
+            fillLattice(dem, box, diameters, particles.fillSolidsFraction, particles.seed, inside);
+        else
+            fillBox(dem, box, diameters, particles.seed, 200, inside);
+    } catch (const InputError& error) {
+        std::string message = fmt::format("{}particles.fill = \"{}\": {} (the region: {})", where, particles.fill, error.what(), region);
+        // How much of the region can hold a parcel centre: uniform samples (fixed seed) tested as the fill
+        // tests its candidates. A box sticking out of a curved mesh loses that share of its volume.
+        std::mt19937_64 rng(1);
+        std::uniform_real_distribution<double> unit(0.0, 1.0);
+        double radius = 0.0;
+        for (const double d0 : diameters) radius = std::max(radius, 0.5 * dem.scaleFactorOf(d0) * d0);
+        const int samples = 4000;
+        int usable = 0;
+        for (int k = 0; k < samples; ++k) {
+            Vec3 x;
+            for (int axis = 0; axis < 3; ++axis) x[axis] = box.lower[axis] + unit(rng) * (box.upper[axis] - box.lower[axis]);
+            usable += inside(x, radius);
+        }
+        const double volume = (box.upper - box.lower).prod(), share = static_cast<double>(usable) / samples;
+        message += fmt::format("; about {:.0f} % of the region ({:.3g} of {:.3g} m3) lies inside the mesh and a parcel "
+                               "radius from its boundary", 100.0 * share, share * volume, volume);
+        if (isBox && share < 0.95) message += ": the box reaches beyond the mesh (a curved wall?); fill = \"below <z>\" follows the mesh's own shape";
+        throw InputError(message);
+    }
 }
 
 namespace {
@@ -170,10 +200,13 @@ DemSystem& demSystemOf(const CaseParams& params, graph::SimulationState& state) 
     // Sub-steps computed by this process (not checkpointed): a restarted run reports only its own part.
     summary["dem.steps_in_process"] = [&dem] { return static_cast<double>(dem.stepsInProcess()); };
     if (state.mesh) {
-        // The bed at the end of the run (engine/dem/BedVoidage.hpp): a pure-DEM settling case reports its packing.
+        // The bed at the end of the run (engine/dem/BedVoidage.hpp, Jurtz Eq. 7): a pure-DEM settling case
+        // reports its packing as bed.settled_*; a fluidized bed is not settled, so there the same measure of
+        // the last state is bed.final_* (the results block gives the time-averaged bed).
         std::shared_ptr<const mesh::Mesh> mesh = state.mesh;
-        summary["bed.settled_height_m"] = [&dem, mesh] { return measureBed(dem.parcels, *mesh).meanHeight; };
-        summary["bed.settled_voidage"] = [&dem, mesh] { return measureBed(dem.parcels, *mesh).voidage; };
+        const std::string prefix = params.gas ? "bed.final_" : "bed.settled_";
+        summary[prefix + "height_m"] = [&dem, mesh] { return measureBed(dem.parcels, *mesh).meanHeight; };
+        summary[prefix + "voidage"] = [&dem, mesh] { return measureBed(dem.parcels, *mesh).voidage; };
     }
     return dem;
 }

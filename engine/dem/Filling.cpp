@@ -74,7 +74,7 @@ std::size_t fillBox(DemSystem& dem, const FillBox& box, std::span<const double> 
     }
     if (placed < count)
         throw InputError(fmt::format("particles.count: placed only {} of {} parcels (diameter up to {:.4g} m) in the "
-                                     "fill box without overlap; enlarge the box or reduce the count",
+                                     "fill region without overlap; enlarge the region or reduce the count",
                                      placed, count, largest));
     return placed;
 }

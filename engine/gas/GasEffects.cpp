@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "engine/gas/CourantNumber.hpp"
 #include "engine/gas/GasSolver.hpp"
 #include "engine/graph/CheckpointStream.hpp"
 #include "engine/graph/Effect.hpp"
@@ -33,6 +34,8 @@ struct GasRun {
     double worstImbalance = 0.0;
     long pressureIterations = 0, steps = 0;
     double maxDominance = 1.0;        // of the momentum matrix over the run (GasStepReport)
+    CourantMaximum maxCourant;        // cell Courant number over the run, and where
+    double maxCourantTime = 0.0;
 
     void publish() {
         const auto& state = solver.state();
@@ -60,6 +63,17 @@ std::vector<graph::Task> makeGasTasks(const CaseParams& params, graph::Simulatio
     }
     run.publish();
     const GasState& gas = run.solver.state();
+    // A step that carries the inflow through more than the cell behind the inlet cannot be right from the
+    // first step on: refused at start-up (and by `cgdem check`) unless gas.force_dt.
+    const CourantMaximum inlet = maxInletCourantNumber(*state.mesh, run.solver.boundary(), gas.flux, params.gas->dt);
+    state.summaryValues["gas.inlet_courant"] = [value = inlet.value] { return value; };
+    if (inlet.value > kInletCourantLimit && !params.gas->forceDt)
+        throw InputError(fmt::format(
+            "{}: gas.dt = {:.4g} s: the inlet Courant number is {:.3g} (superficial inlet speed x dt / the mean cell "
+            "size), above {:g}: the inflow crosses a cell in less than one step, and in the bed the gas moves "
+            "several times faster; set gas.dt <= {:.3g} s, or gas.force_dt = true to accept it",
+            configName, params.gas->dt, inlet.value, kInletCourantLimit,
+            params.gas->dt * kInletCourantLimit / inlet.value));
     const long nCells = gas.pressure.size();
     state.cellFields.push_back({"voidage", 1, [&gas, nCells] { return std::span<const double>(gas.voidage.data(), nCells); }, {}});
     state.cellFields.push_back({"gas_velocity", 3, [&run] { return std::span<const double>(run.velocityOut); }, {}});
@@ -71,6 +85,16 @@ std::vector<graph::Task> makeGasTasks(const CaseParams& params, graph::Simulatio
         return run.steps > 0 ? static_cast<double>(run.pressureIterations) / run.steps : 0.0;
     };
     state.summaryValues["gas.max_momentum_dominance"] = [&run] { return run.maxDominance; };
+    state.summaryValues["gas.max_courant"] = [&run] { return run.maxCourant.value; };
+    state.warnings.push_back([&run, dt = params.gas->dt]() -> std::string {
+        if (!(run.maxCourant.value > kCourantWarning)) return {};
+        const Vec3& at = run.solver.mesh().cellCentres[run.maxCourant.cell];
+        return fmt::format("gas.dt = {:.4g} s: the cell Courant number reached {:.3g} (at t = {:.6g} s in cell {} at "
+                           "({:.4g}, {:.4g}, {:.4g}) m), above {:g}, where a bed's answer starts to depend on the "
+                           "step; check it with gas.dt = {:.3g} s",
+                           dt, run.maxCourant.value, run.maxCourantTime, run.maxCourant.cell, at.x(), at.y(), at.z(),
+                           kCourantWarning, dt * kCourantWarning / run.maxCourant.value);
+    });
     // The viscosity the gas ran with (l μ under Π scaling).
     state.summaryValues["gas.viscosity_pa_s"] = [&run] { return run.solver.settings().viscosity; };
     state.instabilityCauses.push_back([&run] {
@@ -95,6 +119,9 @@ std::vector<graph::Task> makeGasTasks(const CaseParams& params, graph::Simulatio
              graph::checkpoint::write<std::int64_t>(out, run.pressureIterations);
              graph::checkpoint::write<std::int64_t>(out, run.steps);
              graph::checkpoint::write(out, run.maxDominance);
+             graph::checkpoint::write(out, run.maxCourant.value);
+             graph::checkpoint::write<std::int64_t>(out, run.maxCourant.cell);
+             graph::checkpoint::write(out, run.maxCourantTime);
          },
          [&run](std::istream& in) {
              run.solver.loadCheckpoint(in);
@@ -102,6 +129,9 @@ std::vector<graph::Task> makeGasTasks(const CaseParams& params, graph::Simulatio
              run.pressureIterations = static_cast<long>(graph::checkpoint::read<std::int64_t>(in));
              run.steps = static_cast<long>(graph::checkpoint::read<std::int64_t>(in));
              run.maxDominance = graph::checkpoint::read<double>(in);
+             run.maxCourant.value = graph::checkpoint::read<double>(in);
+             run.maxCourant.cell = static_cast<mesh::Index>(graph::checkpoint::read<std::int64_t>(in));
+             run.maxCourantTime = graph::checkpoint::read<double>(in);
              run.publish();
          }});
 
@@ -167,6 +197,12 @@ std::vector<graph::Task> makeGasTasks(const CaseParams& params, graph::Simulatio
             throw InstabilityError(fmt::format("gas step {} at t = {:.6g} s: gas speed {:.3g} m/s in cell {} exceeds {:g} m/s "
                                                "(check: gas velocity bound; the step diverged — reduce [gas] dt)",
                                                context.step, context.time, fastestSpeed, fastest, kGasSpeedBound));
+        const CourantMaximum courant =
+            maxCourantNumber(run.solver.mesh(), run.solver.state().flux, run.solver.state().voidage, context.dt);
+        if (courant.value > run.maxCourant.value) {
+            run.maxCourant = courant;
+            run.maxCourantTime = context.time;
+        }
         run.publish();
     };
     tasks.insert(tasks.begin(), std::move(step));

@@ -64,6 +64,7 @@ struct GasParams {
     double pressureTolerance = 1e-10;  // relative residual of the pressure solve
     double pressureReduction = 0.005;  // residual reduction of the solves before the step's last
     std::string pressurePreconditioner = "auto";  // auto | jacobi | incomplete_cholesky | two_level
+    bool forceDt = false;              // accept a dt whose inlet Courant number refuses it (GasEffects)
 
     friend bool operator==(const GasParams&, const GasParams&) = default;
 };
@@ -90,6 +91,7 @@ struct ParticleParams {
     long long count = 0;            // number of primary particles represented (or parcels, see countOf)
     std::string countOf = "particles"; // "particles" (divided by l^3) or "parcels"
     std::string fill;               // e.g. "box [x0,y0,z0] [x1,y1,z1]" or "below 0.15"
+    std::string fillWhere;          // "file:line:column" of the fill key, for messages
     std::string fillPattern = "random"; // "random" (sequential addition) or "lattice" (fcc, from the bottom up)
     double fillSolidsFraction = 0.5;    // lattice: solids volume fraction of the packing
     std::string contact = "hertz_mindlin";

@@ -55,6 +55,11 @@ struct SimulationState {
     // the error says why (the check that failed is often far from the cause).
     std::vector<std::function<std::string()>> instabilityCauses;
 
+    // What may make a finished run's answer untrustworthy (a Courant number above its range, a bed of
+    // clamped voidage, ...): each returns a sentence naming the key and what to do, or nothing. Evaluated at
+    // the end of a run for the log, the terminal and summary.json "warnings".
+    std::vector<std::function<std::string()>> warnings;
+
     // Each subsystem reports its heap bytes under a name ("mesh", "parcels", "gas", ...) for the summary.
     struct MemoryReporter {
         std::string name;

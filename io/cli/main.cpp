@@ -4,6 +4,8 @@
 // its checkpoint; every exception ends here as one of these, never as a crash.
 #include <CLI/CLI.hpp>
 
+#include <cmath>
+
 #include <iostream>
 #include <string>
 #include <vector>
@@ -11,11 +13,15 @@
 #include <fmt/format.h>
 #include <tbb/global_control.h>
 
+#include "engine/coupling/FluidizationVelocities.hpp"
+#include "engine/gas/CourantNumber.hpp"
 #include "engine/graph/Simulation.hpp"
 #include "io/AtomicFile.hpp"
 #include "io/CaseMesh.hpp"
 #include "io/CaseRun.hpp"
 #include "io/Config.hpp"
+#include "io/Probes.hpp"
+#include "io/RunResults.hpp"
 #include "io/MeshReport.hpp"
 #include "io/Study.hpp"
 #include "mesh/InputError.hpp"
@@ -38,7 +44,35 @@ void printCheck(const CaseParams& params, const graph::Simulation& simulation) {
     std::cout << fmt::format("time: end {:g} s, coupling step {:.6g} s", params.time.end, stepping.couplingDt);
     if (stepping.demSubsteps > 0)
         std::cout << fmt::format(", DEM step {:.6g} s ({} per coupling step)", stepping.demDt, stepping.demSubsteps);
-    std::cout << "\neffects (" << simulation.scene().effects.size() << "):\n";
+    std::cout << "\n";
+    // What the user would otherwise compute by hand: the bed and the flow it is set against.
+    const auto& state = simulation.state();
+    const double g = std::sqrt(params.gravity[0] * params.gravity[0] + params.gravity[1] * params.gravity[1] +
+                               params.gravity[2] * params.gravity[2]);
+    if (params.particles && state.summaryCounts.count("parcels")) {
+        double mass = 0.0;
+        if (const auto* field = io::findField(state.parcelFields, "mass"); field && field->real)
+            for (double m : field->real()) mass += m;
+        const double area = io::distributorArea(mesh, params);
+        const double represented = state.summaryValues.count("particles_represented") ? state.summaryValues.at("particles_represented")() : 0.0;
+        std::cout << fmt::format("bed: {} parcels (l = {:g}) representing {:.6g} primary particles of {:.4g} m, {:.4g} kg; "
+                                 "over the distributor's {:.4g} m2 W/A = {:.4g} Pa\n",
+                                 state.summaryCounts.at("parcels")(), params.coarseGraining.scaleFactor, represented,
+                                 params.particles->diameter, mass, area, area > 0.0 ? mass * g / area : 0.0);
+    }
+    if (params.particles && params.gas) {
+        const coupling::FluidizationInputs in{params.particles->diameter, params.particles->density, params.gas->density,
+                                               params.gas->viscosity, g};
+        const double umf = coupling::minimumFluidizationVelocityWenYu(in), u = io::superficialInletVelocity(mesh, params);
+        std::cout << fmt::format("flow: U {:.4g} m/s = {:.3g} U_mf (U_mf {:.4g} m/s, Wen & Yu; terminal velocity {:.4g} m/s, "
+                                 "Schiller & Naumann)\n", u, umf > 0.0 ? u / umf : 0.0, umf, coupling::terminalVelocitySchillerNaumann(in));
+    }
+    if (state.summaryValues.count("gas.inlet_courant"))
+        std::cout << fmt::format("gas step {:.6g} s: inlet Courant number {:.3g} (refused above {:g}; a run warns when a "
+                                 "cell's number exceeds {:g})\n",
+                                 stepping.couplingDt, state.summaryValues.at("gas.inlet_courant")(), gas::kInletCourantLimit,
+                                 gas::kCourantWarning);
+    std::cout << "effects (" << simulation.scene().effects.size() << "):\n";
     for (const auto* e : simulation.scene().effects)
         std::cout << fmt::format("  {:<26} {:<12} {}\n", e->name, graph::phaseName(e->phase), e->summary);
     std::cout << fmt::format("graph: {} nodes{}\n", simulation.graph().outer().tasks().size(),
@@ -65,6 +99,9 @@ int main(int argc, char** argv) {
     run->add_option("--out", out, "output folder (default out/<case name>)");
     run->add_option("--set", overrides, "override a config key: --set section.key=value (repeatable)");
     run->add_flag("--quiet", runOptions.quiet, "no progress line and no profile table");
+    run->add_option("--progress-interval", runOptions.progressInterval_s,
+                    "wall seconds between plain progress lines when stdout is not a terminal, and in log.txt (default 30; 0: none)")
+        ->check(CLI::NonNegativeNumber);
     std::string restart;
     run->add_option("--restart", restart, "continue from a checkpoint (checkpoint_a.bin / checkpoint_b.bin of an earlier run)");
 
@@ -79,11 +116,11 @@ int main(int argc, char** argv) {
     graphCmd->add_flag("--dot", dot, "Graphviz output");
 
     io::MeshReportOptions meshOptions;
-    auto* meshCmd = app.add_subcommand("mesh", "mesh statistics and quality; writes mesh.vtu");
+    auto* meshCmd = app.add_subcommand("mesh", "mesh statistics and quality; writes mesh.vtu (mesh_size_H.vtu with --size H)");
     meshCmd->add_option("case", casePath, "case folder, .toml, .msh or .geo")->required();
     meshCmd->add_option("--size", meshOptions.size, "target cell size for .geo meshing [m]")->check(CLI::PositiveNumber);
     meshCmd->add_flag("--json", meshOptions.json, "print JSON instead of text");
-    meshCmd->add_option("--out", out, "folder for mesh.vtu (default out/<name>)");
+    meshCmd->add_option("--out", out, "folder for the .vtu (default out/<name>)");
     meshCmd->add_option("--set", overrides, "override a config key");
 
     io::StudyOptions studyOptions;
@@ -100,6 +137,9 @@ int main(int argc, char** argv) {
     studyCmd->add_option("--out", out, "study folder (default out/study_<case>)");
     studyCmd->add_option("--set", overrides, "override a config key in every variant");
     studyCmd->add_option("--threads", studyOptions.threads, "threads per variant (default: all)")->check(CLI::NonNegativeNumber);
+    studyCmd->add_option("--progress-interval", studyOptions.progressInterval_s,
+                         "wall seconds between the running variant's progress lines (default 30; 0: none)")
+        ->check(CLI::NonNegativeNumber);
 
     try {
         app.parse(argc, argv);
@@ -115,8 +155,13 @@ int main(int argc, char** argv) {
             runOptions.restartFrom = restart;
             const io::RunResult result = io::runCase(params, runOptions);
             if (result.stopSignal != 0) {
-                std::cerr << fmt::format("stopped by signal {} at step {}; checkpoint {}\n", result.stopSignal, result.steps,
-                                         result.lastCheckpoint.string());
+                // The command that continues the run: this one's case, overrides, end and output folder.
+                std::string resume = fmt::format("{} run {}", argv[0], casePath);
+                for (const auto& o : overrides) resume += fmt::format(" --set {}", o);
+                if (end > 0.0) resume += fmt::format(" --end {}", end);
+                resume += fmt::format(" --out {} --restart {}", result.outDir.string(), result.lastCheckpoint.string());
+                std::cerr << fmt::format("stopped by signal {} at step {}; checkpoint {}\ncontinue with: {}\n",
+                                         result.stopSignal, result.steps, result.lastCheckpoint.string(), resume);
                 return 128 + result.stopSignal;
             }
             if (!runOptions.quiet) std::cout << "output in " << result.outDir.string() << "\n";

@@ -7,6 +7,7 @@
 #include <cstring>
 
 #include "CliRun.hpp"
+#include "io/Checkpoint.hpp"
 #include "io/Crc32.hpp"
 
 using namespace cgdem::inputtest;
@@ -142,7 +143,7 @@ TEST_F(CheckpointInput, WrongFormatVersion) {
     std::string bytes = good_;
     const std::uint32_t version = 99;
     std::memcpy(bytes.data() + 8, &version, 4);
-    expectRefusedAs("version", bytes, {"checkpoint format version 99, this cgdem reads version 2"});
+    expectRefusedAs("version", bytes, {"checkpoint format version 99, this cgdem reads version " + std::to_string(cgdem::io::kCheckpointVersion)});
 }
 
 TEST_F(CheckpointInput, OtherMesh) {
@@ -255,7 +256,7 @@ TEST_F(CheckpointInput, MissingFolderOrHugeFile) {
     const Outcome outcome = runCgdem("run " + shellQuote(dir_.string()) + " --quiet --out " +
                                          shellQuote((dir_ / "out_huge").string()) + " --restart " + shellQuote(huge.string()),
                                      {.seconds = 30, .virtualMemoryKiB = 1L << 20});
-    expectRefused(outcome, {"error: " + huge.string() + ": checkpoint format version 0, this cgdem reads version 2"},
+    expectRefused(outcome, {"error: " + huge.string() + ": checkpoint format version 0, this cgdem reads version " + std::to_string(cgdem::io::kCheckpointVersion)},
                   "3 GiB checkpoint");
     fs::remove(huge);
 }

@@ -115,9 +115,11 @@ TEST(DiskFull, FileSizeLimitStopsTheRunAndKeepsTheLastGoodCheckpoint) {
     }
 }
 
-// A real full disk: a 256 KiB tmpfs mounted in a private mount namespace (unshare -m) of the shell that
+// A real full disk: a 96 KiB tmpfs mounted in a private mount namespace (unshare -m) of the shell that
 // runs cgdem, so nothing outside the test sees it. Needs root (CI and the developers' machines run as
-// root); the test fails rather than skips where it cannot mount.
+// root); the test fails rather than skips where it cannot mount. In a root entered with chroot, "/" is no
+// mount point and unshare cannot make it private ("cannot change root filesystem propagation"); there the
+// namespace keeps the propagation it inherits and the shell unmounts the tmpfs itself when cgdem ends.
 TEST(DiskFull, FullFileSystemStopsTheRunNamingTheFile) {
     const fs::path dir = caseWithFile("tmpfs");
     const fs::path mountPoint = dir / "small_fs", copy = dir / "copy";
@@ -126,11 +128,14 @@ TEST(DiskFull, FullFileSystemStopsTheRunNamingTheFile) {
     // The run writes into the small file system; the shell copies what is left to `copy` before the
     // namespace (and with it the mount) goes away.
     const std::string prefix = "mount -t tmpfs -o size=96k cgdem_test " + quoted(mountPoint) + " || exit 99; ";
-    const std::string after = "; code=$?; cp -r " + quoted(mountPoint) + " " + quoted(copy) + "; exit $code";
+    const bool privateNamespace = std::system("unshare -m /bin/true 2>/dev/null") == 0;
+    const std::string unmount = privateNamespace ? "" : "; umount " + quoted(mountPoint);
+    const std::string after = "; code=$?; cp -r " + quoted(mountPoint) + " " + quoted(copy) + unmount + "; exit $code";
     const std::string script = "ulimit -v 4194304; " + prefix + "timeout -s KILL 60 " + shellQuote(CGDEM_BINARY) + " run " +
                                quoted(dir) + " --quiet --end 0.02 --out " + quoted(mountPoint / "out") + " 2>" +
                                quoted(dir / "stderr.txt") + after;
-    const int status = std::system(("unshare -m /bin/sh -c " + shellQuote(script)).c_str());
+    const std::string unshare = privateNamespace ? "unshare -m" : "unshare -m --propagation unchanged";
+    const int status = std::system((unshare + " /bin/sh -c " + shellQuote(script)).c_str());
     ASSERT_TRUE(WIFEXITED(status));
     ASSERT_NE(WEXITSTATUS(status), 99) << "could not mount a tmpfs (not root?)";
     Outcome outcome;
@@ -142,7 +147,7 @@ TEST(DiskFull, FullFileSystemStopsTheRunNamingTheFile) {
     int restarted = 0;
     for (const char* name : {"checkpoint_a.bin", "checkpoint_b.bin"}) {
         if (!fs::exists(copy / "out" / name)) continue;
-        const Outcome restart = runCgdem("run " + quoted(dir) + " --quiet --end 0.006 --out " + quoted(dir / (std::string("r_") + name)) +
+        const Outcome restart = runCgdem("run " + quoted(dir) + " --quiet --end 0.03 --out " + quoted(dir / (std::string("r_") + name)) +
                                          " --restart " + quoted(copy / "out" / name));
         EXPECT_EQ(restart.exitCode, 0) << name << ": " << restart.err;
         ++restarted;

@@ -181,8 +181,8 @@ void observe(const graph::SimulationState& s, JetWatch& j) {
     if (s.step == 0) {
         for (std::size_t i = 0; i < n; ++i) j.bedTop = std::max(j.bedTop, x[3 * i + 2] + 0.5 * diameter[i]);
         j.initialPotential = potential;
-        j.bedHeight = stability::summaryValue(s, "bed.settled_height_m");
-        j.bedVoidage = stability::summaryValue(s, "bed.settled_voidage");
+        j.bedHeight = stability::summaryValue(s, "bed.final_height_m");
+        j.bedVoidage = stability::summaryValue(s, "bed.final_voidage");
         j.jetArea = mesh.patchArea(mesh.findPatch("jet"));
         j.lastPower = power;
         j.lastTime = s.time;

@@ -110,8 +110,8 @@ void observe(const graph::SimulationState& s, double inletVelocity, double gasDe
         j.minParcelDiameter = *std::min_element(d.begin(), d.end());
         j.maxParcelDiameter = *std::max_element(d.begin(), d.end());
         for (std::size_t i = 0; i < d.size(); ++i) j.bedTop = std::max(j.bedTop, x[3 * i + 2] + 0.5 * d[i]);
-        j.bedHeight = stability::summaryValue(s, "bed.settled_height_m");
-        j.bedVoidage = stability::summaryValue(s, "bed.settled_voidage");
+        j.bedHeight = stability::summaryValue(s, "bed.final_height_m");
+        j.bedVoidage = stability::summaryValue(s, "bed.final_voidage");
         j.inletArea = inletArea;
         j.initialPotential = potential;
         j.lastPower = power;

@@ -8,6 +8,7 @@
 #include "io/NearestName.hpp"
 #include "mesh/InputError.hpp"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <toml++/toml.h>
 
@@ -188,6 +189,7 @@ to = "p36"
 CaseParams comparable(CaseParams params) {
     params.configFile.clear();
     for (auto& boundary : params.boundaries) boundary.line = 0;
+    if (params.particles) params.particles->fillWhere.clear();
     return params;
 }
 
@@ -330,6 +332,8 @@ TEST(Config, DefaultsFillInFromTheSchema) {
     expected.diameter = 1.52e-3;
     expected.count = 1000;
     expected.fill = "below 0.15";
+    expected.fillWhere = params.particles->fillWhere;   // where the file gives it, for messages
+    EXPECT_THAT(expected.fillWhere, ::testing::HasSubstr("case.toml:"));
     EXPECT_EQ(*params.particles, expected);
     EXPECT_EQ(params.coarseGraining, CoarseGrainingParams{});
     EXPECT_EQ(params.coupling, CouplingParams{});
@@ -397,6 +401,7 @@ TEST(Config, BadOverridesNameTheOverride) {
     };
     expectOverrideError("foo.bar=1", {"unknown key 'foo.bar'"});
     expectOverrideError("coarse_graining.scale_facter=3", {"unknown key", "did you mean 'scale_factor'?"});
+    expectOverrideError("coarse_graining.scale=3", {"unknown key 'coarse_graining.scale'", "did you mean 'scale_factor'?"});
     expectOverrideError("coarse_graining.scale_factor=0.5", {"coarse_graining.scale_factor", "1 <= scale_factor"});
     expectOverrideError("gas.density=abc", {"gas.density", "expected a finite float", "\"abc\""});
     expectOverrideError("particles.contact=hertz", {"particles.contact", "hertz_mindlin", "linear_spring_dashpot"});
@@ -413,6 +418,12 @@ TEST(Config, NearestNameFindsPlausibleTypos) {
     const std::vector<std::string> keys{"density", "restitution", "friction"};
     EXPECT_EQ(nearestName("restitiution", keys), "restitution");
     EXPECT_FALSE(nearestName("temperature", keys));
+    // Shortened names: a prefix or a whole part, if only one candidate has it.
+    const std::vector<std::string> scaling{"scale_factor", "contact_scaling", "property_scaling", "time_step_basis"};
+    EXPECT_EQ(nearestName("scale", scaling), "scale_factor");
+    EXPECT_EQ(nearestName("basis", scaling), "time_step_basis");
+    EXPECT_FALSE(nearestName("scaling", scaling)) << "two candidates have it: no guess";
+    EXPECT_FALSE(nearestName("ti", scaling)) << "too short to guess from";
 }
 
 TEST(Config, SchemaDescriptionListsEveryKey) {

@@ -120,7 +120,7 @@ TEST(Probes, CsvAndSummaryAgreeWithTheWrittenVtkFiles) {
     io::runCase(params, options);
 
     const Csv csv = readCsv(options.outDir / "probes.csv");
-    ASSERT_THAT(csv.header, ::testing::ElementsAre("time_s", "low", "high", "bed", "bed_height_m", "kinetic_energy_j", "min_voidage"));
+    ASSERT_THAT(csv.header, ::testing::ElementsAre("time_s", "low_pa", "high_pa", "bed_pa", "bed_height_m", "kinetic_energy_j", "min_voidage"));
     ASSERT_EQ(csv.rows.size(), 21u);   // t = 0 and 20 steps of 1 ms
 
     const auto series = io::PvdSeries::load(options.outDir / "case.pvd");

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include "io/Progress.hpp"
 
@@ -39,21 +40,57 @@ void simulate(Progress& progress, Progress::Clock::time_point start, std::chrono
 
 } // namespace
 
-TEST(Progress, SilentWhenNotATerminalOrQuiet) {
+// Not a terminal: a batch job's stdout gets plain lines every 30 s by default; --quiet or an interval of 0
+// silences them.
+TEST(Progress, PlainLinesEveryThirtySecondsWhenNotATerminalUnlessQuiet) {
     std::FILE* file = std::tmpfile();
     ASSERT_NE(file, nullptr);
     {
-        Progress quietByDefault(0.0, 1.0, ProgressOptions{}, file);
-        EXPECT_EQ(quietByDefault.mode(), Progress::Mode::Silent);
         Progress quiet(0.0, 1.0, ProgressOptions{.quiet = true, .logInterval_s = 5.0}, file);
         EXPECT_EQ(quiet.mode(), Progress::Mode::Silent);
-        simulate(quietByDefault, Progress::Clock::now(), 2000ms, 100, 10, 1e-3);
+        Progress none(0.0, 1.0, ProgressOptions{.logInterval_s = 0.0}, file);
+        EXPECT_EQ(none.mode(), Progress::Mode::Silent);
         simulate(quiet, Progress::Clock::now(), 2000ms, 100, 10, 1e-3);
+        simulate(none, Progress::Clock::now(), 2000ms, 100, 10, 1e-3);
     }
     EXPECT_EQ(contents(file), "");
-    Progress logging(0.0, 1.0, ProgressOptions{.logInterval_s = 5.0}, file);
-    EXPECT_EQ(logging.mode(), Progress::Mode::Log);
+    EXPECT_DOUBLE_EQ(ProgressOptions{}.logInterval_s, 30.0);
+    const auto start = Progress::Clock::time_point{} + 1000s;
+    {
+        Progress byDefault(0.0, 100.0, ProgressOptions{}, file);
+        EXPECT_EQ(byDefault.mode(), Progress::Mode::Log);
+    }
     std::fclose(file);
+    // 100 s of wall time at the default interval: the first update, one line per 30 s, the final line.
+    file = std::tmpfile();
+    ASSERT_NE(file, nullptr);
+    {
+        Progress progress(0.0, 100.0, Progress::Mode::Log, ProgressOptions{}.logInterval_s, file, start);
+        simulate(progress, start, 100000ms, 10, 10, 1e-2);
+    }
+    const std::string log = contents(file);
+    EXPECT_EQ(std::count(log.begin(), log.end(), '\n'), 1 + 3 + 1) << log;
+    std::fclose(file);
+}
+
+// log.txt: the same lines handed to a sink at the interval, flushed by the sink's owner.
+TEST(Progress, LineSinkGetsPlainLinesAtTheInterval) {
+    const auto start = Progress::Clock::time_point{} + 1000s;
+    std::vector<std::string> lines;
+    {
+        Progress progress(0.0, 20.0, 2.0, [&](const std::string& line) { lines.push_back(line); }, start);
+        EXPECT_EQ(progress.mode(), Progress::Mode::Log);
+        simulate(progress, start, 10000ms, 100, 10, 1e-3);
+    }
+    ASSERT_GE(lines.size(), 1u + 4u + 1u);
+    EXPECT_LE(lines.size(), 1u + 5u + 1u);
+    for (const auto& line : lines) {
+        EXPECT_EQ(line.find_first_of("\r\n"), std::string::npos) << line;
+        EXPECT_EQ(line.rfind("t ", 0), 0u) << line;
+    }
+    EXPECT_NE(lines.back().find("gas 100 steps/s"), std::string::npos) << lines.back();
+    Progress off(0.0, 20.0, 0.0, [&](const std::string& line) { lines.push_back(line); }, start);
+    EXPECT_EQ(off.mode(), Progress::Mode::Silent);
 }
 
 TEST(Progress, RedrawsInPlaceAtMostFourTimesASecondWithRatesAndEta) {

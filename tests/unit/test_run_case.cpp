@@ -1,6 +1,7 @@
 // `cgdem run` end to end on a tiny pure-DEM scene: the output folder holds what the README promises, the
 // VTK files read back with the counts summary.json reports, the resolved config reloads to the same
 // parameters, and the real scene holds only the effects it calls for.
+#include "CgdemProcess.hpp"
 #include "TestFolder.hpp"
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -18,6 +19,7 @@
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
+#include <fcntl.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <vtkPointData.h>
@@ -139,6 +141,7 @@ TEST(RunCase, WritesSeriesSummaryAndResolvedConfig) {
     CaseParams reloaded = io::loadConfig(dir / "resolved.toml");
     reloaded.configFile = original.configFile;
     for (std::size_t b = 0; b < reloaded.boundaries.size(); ++b) reloaded.boundaries[b].line = original.boundaries[b].line;
+    if (reloaded.particles) reloaded.particles->fillWhere = original.particles->fillWhere;   // where each file has the key
     EXPECT_TRUE(reloaded == original);
 }
 
@@ -254,6 +257,66 @@ TEST(RunCase, SigintStopsTheRealBinaryWithALoadableCheckpoint) {
     EXPECT_EQ(continued["conservation"]["parcels_lost"], 0);
 }
 
+// A batch job (stdout into a file, as under nohup or a cluster queue) sees plain progress lines while the
+// run goes, at --progress-interval, and log.txt has the same lines; Ctrl-C then says how to continue.
+TEST(RunCase, BatchStdoutShowsProgressLinesWhileTheRunGoes) {
+    const auto dir = writeTinyCase();
+    const auto out = dir / "batch";
+    std::filesystem::remove_all(out);
+    const auto stdoutFile = dir / "stdout.txt", stderrFile = dir / "stderr.txt";
+    const double interval_s = 0.2;
+    const std::vector<std::string> args{CGDEM_BINARY, "run", dir.string(), "--end", "100", "--progress-interval",
+                                        fmt::format("{}", interval_s), "--out", out.string()};
+    std::vector<char*> argv;
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    posix_spawn_file_actions_t files;
+    posix_spawn_file_actions_init(&files);
+    posix_spawn_file_actions_addopen(&files, 1, stdoutFile.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_addopen(&files, 2, stderrFile.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    pid_t child = 0;
+    ASSERT_EQ(posix_spawn(&child, CGDEM_BINARY, &files, nullptr, argv.data(), environ), 0);
+    posix_spawn_file_actions_destroy(&files);
+    auto progressLines = [](const std::filesystem::path& file, const std::string& prefix) {
+        std::ifstream in(file);
+        std::string line;
+        int lines = 0;
+        while (std::getline(in, line)) {
+            if (line.find('\r') != std::string::npos) return -1;   // a redrawn line does not belong in a file
+            if (line.find(prefix) != std::string::npos && line.find(" / 100 s") != std::string::npos) ++lines;
+        }
+        return lines;
+    };
+    const auto start = std::chrono::steady_clock::now(), deadline = start + std::chrono::seconds(120);
+    std::chrono::steady_clock::time_point firstSeen{};
+    bool running = true;
+    while (progressLines(stdoutFile, "t ") < 4 && std::chrono::steady_clock::now() < deadline) {
+        if (progressLines(stdoutFile, "t ") >= 1 && firstSeen == std::chrono::steady_clock::time_point{})
+            firstSeen = std::chrono::steady_clock::now();
+        int status = 0;
+        if (waitpid(child, &status, WNOHANG) == child) {
+            running = false;
+            break;
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    const auto fourSeen = std::chrono::steady_clock::now();
+    ASSERT_TRUE(running) << "the run ended before it printed progress: " << cgdem::test::readWholeFile(stderrFile);
+    const int lines = progressLines(stdoutFile, "t ");
+    EXPECT_GE(lines, 4) << "stdout of the running job: " << cgdem::test::readWholeFile(stdoutFile);
+    EXPECT_GE(progressLines(out / "log.txt", "progress t "), 2) << "log.txt of the running job";
+    // Lines 2, 3 and 4 each came at least one interval after the one before (no flooding).
+    EXPECT_GE(std::chrono::duration<double>(fourSeen - firstSeen).count(), 3 * interval_s - 0.05);
+    ASSERT_EQ(kill(child, SIGINT), 0);
+    int status = 0;
+    ASSERT_EQ(waitpid(child, &status, 0), child);
+    ASSERT_TRUE(WIFEXITED(status));
+    EXPECT_EQ(WEXITSTATUS(status), 130);
+    const std::string err = cgdem::test::readWholeFile(stderrFile);
+    EXPECT_THAT(err, HasSubstr("continue with: " + std::string(CGDEM_BINARY) + " run " + dir.string() + " --end 100 --out " +
+                               out.string() + " --restart " + (out / "checkpoint_a.bin").string()));
+}
+
 TEST(RunCase, RealPureDemSceneHasNoGasOrCouplingNodes) {
     const CaseParams params = io::loadConfig(writeTinyCase());
     graph::Simulation simulation(params, io::loadCaseMesh(params));
@@ -313,6 +376,19 @@ TEST(RunCase, StudyOfThreeRealVariantsWritesTableAndPlot) {
     // Each variant is a complete run of its own.
     for (const char* variant : {"scale_factor-1", "scale_factor-1.5", "scale_factor-2"})
         EXPECT_TRUE(std::filesystem::exists(out / variant / "summary.json")) << variant;
+}
+
+// `cgdem study` shows the running variant's progress, as `cgdem run` does into a file.
+TEST(RunCase, StudyPrintsTheRunningVariantsProgress) {
+    const auto dir = writeTinyCase();
+    const auto out = dir / "study_progress";
+    std::filesystem::remove_all(out);
+    std::string log;
+    ASSERT_EQ(run("study " + dir.string() + " --vary particles.restitution=0.9 --end 0.3 --progress-interval 0.1 --out " +
+                  out.string(), &log), 0) << log;
+    EXPECT_THAT(log, HasSubstr("restitution=0.9: t ")) << log;
+    EXPECT_THAT(log, HasSubstr(" / 0.3 s (")) << log;
+    EXPECT_THAT(cgdem::test::readWholeFile(out / "restitution-0.9" / "stdout.txt"), HasSubstr("t 0.3 / 0.3 s (100.0%)"));
 }
 
 TEST(RunCase, CoupledRunWithEmmsWritesTheCorrectionTable) {

@@ -180,16 +180,16 @@ TEST(Study, ChildProcessVariantsWithAFailedOne) {
     std::ofstream(fake) << R"SH(#!/bin/sh
 [ "$1" = run ] || { echo "error: expected run, got $1" >&2; exit 1; }
 shift 2
-out=""; e=""; quiet=0
+out=""; e=""; progress=0
 while [ $# -gt 0 ]; do
   case $1 in
     --set) e=${2#particles.restitution=}; shift 2;;
     --out) out=$2; shift 2;;
-    --quiet) quiet=1; shift;;
+    --progress-interval) progress=1; shift 2;;
     *) shift;;
   esac
 done
-[ $quiet = 1 ] || { echo "error: expected --quiet" >&2; exit 1; }
+[ $progress = 1 ] || { echo "error: expected --progress-interval" >&2; exit 1; }
 if [ "$e" = 1.5 ]; then echo "error: case.toml:12: particles.restitution = 1.5: expected 0 < value <= 1 [-]" >&2; exit 1; fi
 printf '{"wall_time_s": 2.0, "parcels": 12, "time": {"dt_dem_s": 1e-5}, "bed": {"mean_height_m": %s, "rms_height_m": 0.01}, "pressure": {"bed": {"mean_pa": 100.0, "std_pa": 5.0}}}\n' "$e" > "$out/summary.json"
 )SH";
@@ -217,4 +217,51 @@ printf '{"wall_time_s": 2.0, "parcels": 12, "time": {"dt_dem_s": 1e-5}, "bed": {
     EXPECT_EQ(rows[2].at("h_mean_rel"), "");
     EXPECT_THAT(readWholeFile(options.outDir / "study.md"), HasSubstr("1 of 3 variants failed"));
     EXPECT_TRUE(isPng(options.outDir / "study.png")) << result.plotMessage;
+}
+
+// study.md and study.csv give every quantity's value beside its relative error, and no relative error where
+// the reference's value is its own noise: a tap at the outlet's fixed pressure (0.01 Pa of a 400 Pa bed) or
+// a mean within two standard errors of zero.
+TEST(Study, AbsoluteValuesBesideErrorsAndNoErrorOfAQuantityAtItsNoise) {
+    const fs::path folder = cgdem::test::testFolder();
+    io::StudyOptions options;
+    options.casePath = folder / "case.toml";
+    options.axes = {io::parseVary("gas.dt=0.001,0.002")};
+    options.outDir = folder / "study";
+    options.quiet = true;
+    const io::VariantRunner runner = [&](const io::StudyVariant& variant, const fs::path& out) {
+        const bool reference = variant.settings[0].second == "0.001";
+        io::SummaryJson s;
+        s.set("wall_time_s", reference ? 10.0 : 5.0);
+        s.set("bed.mean_height_m", reference ? 0.040 : 0.044);
+        s.set("bed.rms_height_m", 0.007);
+        s.set({"pressure", "bed", "mean_pa"}, reference ? 400.0 : 380.0);
+        s.set({"pressure", "bed", "std_pa"}, 80.0);
+        s.set({"pressure", "top", "mean_pa"}, reference ? 0.012 : 0.018);
+        s.set({"pressure", "top", "std_pa"}, reference ? 0.03 : 0.02);
+        s.set({"pressure", "swing", "mean_pa"}, reference ? 3.0 : 9.0);   // a mean within 2 SE of zero
+        s.set({"pressure", "swing", "std_pa"}, 50.0);
+        s.set({"results", "bed", "height", "standard_error_m"}, 0.002);
+        s.set({"results", "pressure_drops", "bed", "standard_error_pa"}, 20.0);
+        s.set({"results", "pressure_taps", "top", "standard_error_pa"}, 0.006);
+        s.set({"results", "pressure_taps", "swing", "standard_error_pa"}, 2.0);
+        s.write(out / "summary.json");
+        return io::VariantOutcome{};
+    };
+    io::runStudy(options, runner);
+    const auto rows = readStudy(options.outDir / "study.csv");
+    ASSERT_EQ(rows.size(), 2u);
+    const auto& other = rows[1];
+    EXPECT_EQ(std::stod(other.at("h_mean_m")), 0.044);
+    EXPECT_NEAR(std::stod(other.at("h_mean_rel")), 0.1, 1e-12);
+    EXPECT_EQ(std::stod(other.at("bed_mean_pa")), 380.0);
+    EXPECT_NEAR(std::stod(other.at("bed_mean_rel")), 0.05, 1e-12);
+    EXPECT_EQ(std::stod(other.at("top_mean_pa")), 0.018);
+    EXPECT_EQ(other.at("top_mean_rel"), "n/a (reference ≈ noise)");   // 0.012 Pa < 1e-4 of 400 Pa
+    EXPECT_EQ(other.at("top_std_rel"), "n/a (reference ≈ noise)");
+    EXPECT_EQ(other.at("swing_mean_rel"), "n/a (reference ≈ noise)");   // 3 Pa within 2 x 2 Pa
+    EXPECT_NEAR(std::stod(other.at("swing_std_rel")), 0.0, 1e-12);      // 50 Pa is well above its noise
+    const std::string md = readWholeFile(options.outDir / "study.md");
+    EXPECT_THAT(md, HasSubstr("| 380 | 0.05 |"));
+    EXPECT_THAT(md, HasSubstr("n/a (reference ≈ noise)"));
 }
