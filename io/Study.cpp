@@ -275,6 +275,7 @@ VariantRunner childProcessRunner(const StudyOptions& options) {
             std::cout << fmt::format("\n    {}: {}", variant.label, latest) << std::flush;
         };
         outcome.exitCode = spawnAndWait(args, outDir / "stdout.txt", outDir / "stderr.txt", {}, showProgress);
+        showProgress();   // the variant's last line: where it ended
         if (!shown.empty()) std::cout << "\n   " << std::flush;
         outcome.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         if (outcome.exitCode != 0) {

@@ -384,11 +384,11 @@ TEST(RunCase, StudyPrintsTheRunningVariantsProgress) {
     const auto out = dir / "study_progress";
     std::filesystem::remove_all(out);
     std::string log;
-    ASSERT_EQ(run("study " + dir.string() + " --vary particles.restitution=0.9 --end 0.3 --progress-interval 0.1 --out " +
-                  out.string(), &log), 0) << log;
-    EXPECT_THAT(log, HasSubstr("restitution=0.9: t ")) << log;
-    EXPECT_THAT(log, HasSubstr(" / 0.3 s (")) << log;
-    EXPECT_THAT(cgdem::test::readWholeFile(out / "restitution-0.9" / "stdout.txt"), HasSubstr("t 0.3 / 0.3 s (100.0%)"));
+    ASSERT_EQ(run("study " + dir.string() + " --vary particles.restitution=0.9 --progress-interval 0.1 --out " + out.string(), &log),
+              0) << log;
+    // At least the line it ended with, whatever the machine's speed; more while it runs.
+    EXPECT_THAT(log, HasSubstr("restitution=0.9: t 0.02 / 0.02 s (100.0%)")) << log;
+    EXPECT_THAT(cgdem::test::readWholeFile(out / "restitution-0.9" / "stdout.txt"), HasSubstr("t 0.02 / 0.02 s (100.0%)"));
 }
 
 TEST(RunCase, CoupledRunWithEmmsWritesTheCorrectionTable) {
