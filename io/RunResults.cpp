@@ -205,8 +205,11 @@ nlohmann::json runResults(const CaseParams& params, const mesh::Mesh& mesh, cons
 }
 
 std::string formatRunResults(const nlohmann::json& r) {
-    std::string out = fmt::format("results over {:.6g}-{:.6g} s ({} samples)\n", r.at("window_s")[0].get<double>(),
-                                  r.at("window_s")[1].get<double>(), r.at("samples").get<long>());
+    const double from = r.at("window_s")[0].get<double>(), to = r.at("window_s")[1].get<double>();
+    std::string out = r.at("samples").get<long>() > 0
+                          ? fmt::format("results over {:.6g}-{:.6g} s ({} samples)\n", from, to, r.at("samples").get<long>())
+                          : fmt::format("results (no statistics: the window starts at {:.6g} s, after the last sample at {:.6g} s)\n",
+                                        from, to);
     if (r.contains("pressure_drops")) {
         for (const auto& [name, d] : r.at("pressure_drops").items()) {
             out += fmt::format("  pressure drop {}: {} Pa (std {:.4g} Pa)", name, plusMinus(d, "pa", 1.0, "{:.4g}"),

@@ -41,7 +41,7 @@ TEST(Guide, EveryCommandOfTheGuideRunsOnTheCylinder) {
         if (command.rfind("run ", 0) == 0) command += " --end 0.02 --out " + (folder / "run").string();
         std::string out;
         EXPECT_EQ(cgdem::test::runCgdem(command, out, 300), 0) << command << "\n" << out;
-        if (command.rfind("run ", 0) == 0) EXPECT_THAT(out, HasSubstr("results over")) << out;
+        if (command.rfind("run ", 0) == 0) EXPECT_THAT(out, HasSubstr("parcels: 8000 inserted, 8000 in the domain")) << out;
         if (command.rfind("mesh ", 0) == 0) EXPECT_THAT(out, HasSubstr("1920 hexahedron")) << out;
     }
 }
