@@ -41,25 +41,14 @@ namespace {
 // Writes the published cell and parcel fields of the state at one output time and lists them in the pvd.
 void writeSnapshot(const graph::SimulationState& state, const std::filesystem::path& outDir, int index, double time,
                    VtkEncoding encoding, PvdSeries& pvd) {
-    auto views = [](const std::vector<graph::SimulationState::OutputField>& fields) {
-        std::vector<FieldView> out;
-        for (const auto& f : fields) {
-            if (f.real) out.push_back({f.name, f.components, f.real().data()});
-            else if (f.integer) out.push_back({f.name, f.components, f.integer().data()});
-        }
-        return out;
-    };
     if (!state.cellFields.empty()) {
         const std::string name = fmt::format("gas_{:06d}.vtu", index);
-        writeCellsVtu(outDir / name, *state.mesh, views(state.cellFields), encoding);
+        writeStateCellsVtu(outDir / name, state, encoding);
         pvd.add(time, outDir / name, "gas");
     }
     if (state.parcelPositions) {
-        const auto flat = state.parcelPositions();
-        std::vector<mesh::Vec3> positions(flat.size() / 3);
-        for (std::size_t i = 0; i < positions.size(); ++i) positions[i] = mesh::Vec3(flat[3 * i], flat[3 * i + 1], flat[3 * i + 2]);
         const std::string name = fmt::format("parcels_{:06d}.vtp", index);
-        writeParcelsVtp(outDir / name, positions, views(state.parcelFields), encoding);
+        writeStateParcelsVtp(outDir / name, state, encoding);
         pvd.add(time, outDir / name, "parcels");
     }
 }

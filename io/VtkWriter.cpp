@@ -205,4 +205,26 @@ void writeParcelsVtp(const std::filesystem::path& path, const std::vector<mesh::
     writeAtomicallyWithVtk<vtkXMLPolyDataWriter>(path, *parcels, encoding);
 }
 
+namespace {
+std::vector<FieldView> viewsOf(const std::vector<graph::SimulationState::OutputField>& fields) {
+    std::vector<FieldView> out;
+    for (const auto& f : fields) {
+        if (f.real) out.push_back({f.name, f.components, f.real().data()});
+        else if (f.integer) out.push_back({f.name, f.components, f.integer().data()});
+    }
+    return out;
+}
+} // namespace
+
+void writeStateCellsVtu(const std::filesystem::path& path, const graph::SimulationState& state, VtkEncoding encoding) {
+    writeCellsVtu(path, *state.mesh, viewsOf(state.cellFields), encoding);
+}
+
+void writeStateParcelsVtp(const std::filesystem::path& path, const graph::SimulationState& state, VtkEncoding encoding) {
+    const auto flat = state.parcelPositions();
+    std::vector<mesh::Vec3> positions(flat.size() / 3);
+    for (std::size_t i = 0; i < positions.size(); ++i) positions[i] = mesh::Vec3(flat[3 * i], flat[3 * i + 1], flat[3 * i + 2]);
+    writeParcelsVtp(path, positions, viewsOf(state.parcelFields), encoding);
+}
+
 } // namespace cgdem::io

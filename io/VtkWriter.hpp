@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "engine/graph/CaseParams.hpp"
+#include "engine/graph/SimulationState.hpp"
 #include "mesh/Mesh.hpp"
 
 namespace cgdem::io {
@@ -34,5 +35,10 @@ void writeCellsVtu(const std::filesystem::path& path, const mesh::Mesh& mesh, co
 // Writes parcels as one vertex cell each at `positions`, with the given point data.
 void writeParcelsVtp(const std::filesystem::path& path, const std::vector<mesh::Vec3>& positions,
                      const std::vector<PointField>& fields, VtkEncoding encoding = VtkEncoding::Inline);
+
+// A state's published cell fields on its mesh, and its parcels with their published fields: what a
+// snapshot of a run holds (io/CaseRun.cpp) and what the output benchmark writes.
+void writeStateCellsVtu(const std::filesystem::path& path, const graph::SimulationState& state, VtkEncoding encoding);
+void writeStateParcelsVtp(const std::filesystem::path& path, const graph::SimulationState& state, VtkEncoding encoding);
 
 } // namespace cgdem::io

@@ -22,15 +22,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-std::vector<cgdem::io::FieldView> views(const std::vector<cgdem::graph::SimulationState::OutputField>& fields) {
-    std::vector<cgdem::io::FieldView> out;
-    for (const auto& f : fields) {
-        if (f.real) out.push_back({f.name, f.components, f.real().data()});
-        else if (f.integer) out.push_back({f.name, f.components, f.integer().data()});
-    }
-    return out;
-}
-
 double median(std::vector<double> v) {
     std::sort(v.begin(), v.end());
     return v.empty() ? 0.0 : v[v.size() / 2];
@@ -67,11 +58,7 @@ int main(int argc, char** argv) {
     if (end > 0.0)
         while (state.step < lastStep) simulation.run(static_cast<double>(state.step + 1) * simulation.stepping().couplingDt);
 
-    std::vector<cgdem::mesh::Vec3> positions;
-    if (state.parcelPositions) {
-        const auto flat = state.parcelPositions();
-        for (std::size_t i = 0; i + 2 < flat.size(); i += 3) positions.emplace_back(flat[i], flat[i + 1], flat[i + 2]);
-    }
+    const std::size_t parcels = state.parcelPositions ? state.parcelPositions().size() / 3 : 0;
     std::filesystem::create_directories(out);
     struct Result {
         const char* name;
@@ -87,20 +74,20 @@ int main(int argc, char** argv) {
             const auto parcelFile = out / (std::string("parcels_") + result.name + ".vtp");
             if (!state.cellFields.empty()) {
                 const auto t0 = Clock::now();
-                cgdem::io::writeCellsVtu(gasFile, *mesh, views(state.cellFields), result.encoding);
+                cgdem::io::writeStateCellsVtu(gasFile, state, result.encoding);
                 result.gas_ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
                 result.gasBytes = std::filesystem::file_size(gasFile);
             }
             if (state.parcelPositions) {
                 const auto t0 = Clock::now();
-                cgdem::io::writeParcelsVtp(parcelFile, positions, views(state.parcelFields), result.encoding);
+                cgdem::io::writeStateParcelsVtp(parcelFile, state, result.encoding);
                 result.parcels_ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
                 result.parcelBytes = std::filesystem::file_size(parcelFile);
             }
         }
     }
     std::printf("%s at t = %g s: %lld cells, %zu parcels; median of %d writes each, alternating\n", params.name.c_str(),
-                state.time, static_cast<long long>(mesh->nCells()), positions.size(), repeat);
+                state.time, static_cast<long long>(mesh->nCells()), parcels, repeat);
     std::printf("%-9s %12s %10s %14s %10s\n", "encoding", "gas bytes", "gas ms", "parcel bytes", "parcel ms");
     for (const Result& r : results)
         std::printf("%-9s %12ju %10.1f %14ju %10.1f\n", r.name, r.gasBytes, median(r.gas_ms), r.parcelBytes,
