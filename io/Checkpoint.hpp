@@ -24,7 +24,7 @@
 
 namespace cgdem::io {
 
-inline constexpr std::uint32_t kCheckpointVersion = 3;
+inline constexpr std::uint32_t kCheckpointVersion = 4;
 
 // The physics-relevant config of a case: the resolved config without what may change between a run and
 // its restart (the case name, [time] end, the [output] section), as sorted "section.key = value" lines.

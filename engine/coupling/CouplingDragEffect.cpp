@@ -15,15 +15,15 @@ std::vector<graph::Task> makeTasks(const CaseParams& params, graph::SimulationSt
     graph::Task task;
     task.name = "coupling.drag";
     task.reads = {"coupling.voidage", "gas.velocity", "gas.pressure", "dem.cells", "dem.force"};
-    if (params.coupling.dragCorrection != "none") task.reads.push_back("coupling.drag_correction");
-    if (params.coupling.gasVelocityAtParcel == "gradient") task.reads.push_back("coupling.parcel_gas_velocity");
+    // From coupling.emms and coupling.gas_velocity when the scene has them.
+    task.optionalReads = {"coupling.drag_correction", "coupling.parcel_gas_velocity"};
     task.writes = {"coupling.parcel_drag"};
-    task.body = [&coupling, &dem, &state, nonFluid](const graph::StepContext& context) {
+    task.body = [&coupling, &dem, gas = std::make_shared<GasLink>(state.fields), nonFluid](const graph::StepContext& context) {
         const std::size_t n = dem.parcels.size();
         nonFluid->resize(n);
         for (std::size_t i = 0; i < n; ++i)
             (*nonFluid)[i] = dem.averageNonFluidForce(i);
-        coupling.computeDrag(dem.parcels, *nonFluid, gasFieldsOf(gasSolverOf(state)), context.dt);
+        coupling.computeDrag(dem.parcels, *nonFluid, gas->fields(), context.dt);
     };
     return {task};
 }

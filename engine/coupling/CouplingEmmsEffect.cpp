@@ -17,9 +17,9 @@ std::vector<graph::Task> makeTasks(const CaseParams& params, graph::SimulationSt
     task.name = "coupling.emms";
     task.reads = {"coupling.voidage", "gas.velocity", "dem.cells"};
     task.writes = {"coupling.drag_correction"};
-    if (params.coupling.gasVelocityAtParcel == "gradient") task.reads.push_back("coupling.parcel_gas_velocity");
-    task.body = [&coupling, &dem, &state](const graph::StepContext&) {
-        coupling.correct(dem.parcels, gasFieldsOf(gasSolverOf(state)));
+    task.optionalReads = {"coupling.parcel_gas_velocity"};   // coupling.gas_velocity, when the scene has it
+    task.body = [&coupling, &dem, gas = std::make_shared<GasLink>(state.fields)](const graph::StepContext&) {
+        coupling.correct(dem.parcels, gas->fields());
     };
     return {task};
 }

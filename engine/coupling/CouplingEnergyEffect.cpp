@@ -37,12 +37,11 @@ std::vector<graph::Task> makeTasks(const CaseParams& params, graph::SimulationSt
     auto budget = std::make_shared<EnergyBudget>(0.1 * weight * extent + 0.1 * dem.kineticEnergy() + 1e-12);
     graph::Task task;
     task.name = "coupling.energy_budget";
-    task.reads = {"dem.cells", "gas.pressure"};
+    task.reads = {"dem.cells", "gas.pressure", "gas.velocity", "gas.flux"};
     task.writes = {"coupling.energy_budget"};
-    task.body = [&dem, &state, budget, gravity, datum](const graph::StepContext& context) {
-        const gas::GasSolver& gas = gasSolverOf(state);
-        const double power = boundaryPower(*state.mesh, gas.state().pressure, gas.state().velocity, gas.state().flux,
-                                           gas.settings().density);
+    task.body = [&dem, &state, budget, gravity, datum, gas = std::make_shared<GasLink>(state.fields),
+                  density = params.gas->density](const graph::StepContext& context) {
+        const double power = boundaryPower(*state.mesh, gas->pressure->get(), gas->velocity->get(), gas->flux->values(), density);
         const std::string failed = budget->account(parcelMechanicalEnergy(dem.parcels, gravity, datum), power, context.dt);
         if (!failed.empty())
             throw InstabilityError(fmt::format("coupling step {} at t = {:.6g} s: {}", context.step, context.time, failed));

@@ -14,14 +14,15 @@ std::vector<graph::Task> makeTasks(const CaseParams& params, graph::SimulationSt
     task.name = "coupling.exchange";
     task.reads = {"coupling.parcel_drag"};
     task.writes = {"coupling.exchange_coefficient", "coupling.exchange_source", "coupling.fluid_force"};
-    task.body = [&coupling, &dem, &state](const graph::StepContext& context) {
-        gas::GasState& gas = gasSolverOf(state).state();
-        coupling.exchange(dem.parcels.size(), dem.parcels.cell, &dem.fluid, &gas.velocity, context.dt);
+    task.body = [&coupling, &dem, gas = std::make_shared<GasLink>(state.fields)](const graph::StepContext& context) {
+        coupling.exchange(dem.parcels.size(), dem.parcels.cell, &dem.fluid, &gas->velocity->get(), context.dt);
+        graph::CellScalars& coefficient = gas->exchangeCoefficient->get();
+        graph::CellVectors& source = gas->exchangeSource->get();
         const auto& k = coupling.exchangeCoefficient();
         const auto& s = coupling.exchangeSource();
         for (std::size_t c = 0; c < k.size(); ++c) {
-            gas.exchangeCoefficient[static_cast<long>(c)] = k[c];
-            gas.exchangeSource.row(static_cast<long>(c)) = s[c].transpose();
+            coefficient[static_cast<long>(c)] = k[c];
+            source.row(static_cast<long>(c)) = s[c].transpose();
         }
         const CouplingSystem::ParcelFluidForces f = coupling.parcelFluidForces();
         dem.setFluidForces(f.pressureForce, f.coefficient, f.gasVelocity, f.predictedDrag, dem.parcels.cell, context.dt);

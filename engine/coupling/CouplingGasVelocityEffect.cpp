@@ -15,8 +15,8 @@ std::vector<graph::Task> makeTasks(const CaseParams& params, graph::SimulationSt
     task.name = "coupling.gas_velocity";
     task.reads = {"gas.velocity", "dem.cells"};
     task.writes = {"coupling.parcel_gas_velocity"};
-    task.body = [&coupling, &dem, &state](const graph::StepContext&) {
-        coupling.reconstructGasVelocity(dem.parcels, gasFieldsOf(gasSolverOf(state)));
+    task.body = [&coupling, &dem, gas = std::make_shared<GasLink>(state.fields)](const graph::StepContext&) {
+        coupling.reconstructGasVelocity(dem.parcels, gas->fields());
     };
     return {task};
 }

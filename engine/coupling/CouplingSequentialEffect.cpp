@@ -27,14 +27,14 @@ std::vector<graph::Task> makeTasks(const CaseParams& params, graph::SimulationSt
     task.reads = {"gas.velocity"};
     task.writes = {"coupling.gas_at_parcels"};
     auto velocity = std::make_shared<std::vector<Vec3>>();
-    task.body = [&dem, &state, velocity](const graph::StepContext&) {
+    task.body = [&dem, velocity, link = std::make_shared<GasLink>(state.fields)](const graph::StepContext&) {
         if (!dem.fluid.enabled()) return;   // before the first exchange
-        const gas::VectorField& gas = gasSolverOf(state).state().velocity;
+        const graph::CellVectors& gas = link->velocity->get();
         const std::size_t n = dem.parcels.size();
         velocity->resize(n);
         tbb::parallel_for(std::size_t(0), n, [&](std::size_t i) {
-            const std::int32_t c = dem.fluid.couplingCell[i];
-            if (c < 0) { (*velocity)[i] = dem.fluid.gasVelocity[i]; return; }
+            const std::int32_t c = dem.fluid.couplingCell()[i];
+            if (c < 0) { (*velocity)[i] = dem.fluid.gasVelocity()[i]; return; }
             (*velocity)[i] = gas.row(c).transpose();
         });
         dem.updateFluidGasVelocity(*velocity);

@@ -10,16 +10,6 @@
 
 namespace cgdem::coupling {
 
-gas::GasSolver& gasSolverOf(const graph::SimulationState& state) {
-    gas::GasSolver* const* solver = state.find<gas::GasSolver*>();
-    if (!solver || !*solver) throw std::logic_error("coupling: the scene has no gas solver (gas.piso)");
-    return **solver;
-}
-
-GasFields gasFieldsOf(const gas::GasSolver& solver) {
-    return {&solver.state().velocity, &solver.pressureGradient()};
-}
-
 CouplingSystem& couplingSystemOf(const CaseParams& params, graph::SimulationState& state) {
     if (CouplingSystem* existing = state.find<CouplingSystem>()) return *existing;
     dem::DemSystem& dem = dem::demSystemOf(params, state);
@@ -28,20 +18,12 @@ CouplingSystem& couplingSystemOf(const CaseParams& params, graph::SimulationStat
     CouplingSystem& coupling =
         state.emplace<CouplingSystem>(CouplingSettings::fromParams(params), state.mesh, *locator, params.caseDir);
     // The DEM integrates fluid forces only when its columns exist.
-    dem.fluid.enable(dem.parcels.size());
+    dem.fluid.enable();
 
     if (const mesh::CellClusters* clusters = coupling.clusters()) {
         auto ids = std::make_shared<std::vector<std::int64_t>>(clusters->clusterOfCell.begin(), clusters->clusterOfCell.end());
         state.cellFields.push_back({"cluster_id", 1, {}, [ids] { return std::span<const std::int64_t>(*ids); }});
     }
-    auto dragOut = std::make_shared<std::vector<double>>();
-    state.parcelFields.push_back({"drag_force", 3, [&dem, dragOut] {
-                                      const auto& f = dem.fluid.dragForce;   // at the parcel's current velocity
-                                      dragOut->assign(3 * dem.parcels.size(), 0.0);
-                                      for (std::size_t i = 0; i < std::min(f.size(), dem.parcels.size()); ++i)
-                                          for (int d = 0; d < 3; ++d) (*dragOut)[3 * i + d] = f[i][d];
-                                      return std::span<const double>(*dragOut);
-                                  }, {}});
     state.summaryCounts["health.clamped_voidage_cells"] = [&coupling] { return coupling.clampedCellsTotal(); };
     state.summaryCounts["coupling.clamped_cells_last_step"] = [&coupling] { return coupling.clampedCells(); };
     state.summaryCounts["coupling.spread_cells_last_step"] = [&coupling] { return coupling.spreadCells(); };
@@ -79,19 +61,20 @@ CouplingSystem& couplingSystemOf(const CaseParams& params, graph::SimulationStat
 } // namespace cgdem::coupling
 
 namespace cgdem::coupling {
-void giveVoidageToGas(const CouplingSystem& coupling, gas::GasSolver& solver, bool firstStep) {
-    gas::GasState& gas = solver.state();
+void giveVoidageToGas(const CouplingSystem& coupling, const GasLink& gas, bool firstStep) {
+    graph::CellScalars& voidage = gas.voidage->get();
     const auto& eps = coupling.voidage();
-    for (std::size_t c = 0; c < eps.size(); ++c) gas.voidage[static_cast<long>(c)] = eps[c];
+    for (std::size_t c = 0; c < eps.size(); ++c) voidage[static_cast<long>(c)] = eps[c];
     const auto& volumeRate = coupling.voidageVolumeRate();
     if (!volumeRate.empty()) {
         const auto& volumes = coupling.mesh().cellVolumes;
-        gas.voidageRate.resize(static_cast<long>(volumeRate.size()));
-        for (std::size_t c = 0; c < volumeRate.size(); ++c) gas.voidageRate[static_cast<long>(c)] = volumeRate[c] / volumes[c];
+        graph::CellScalars& rate = gas.voidageRate->get();
+        rate.resize(static_cast<long>(volumeRate.size()));
+        for (std::size_t c = 0; c < volumeRate.size(); ++c) rate[static_cast<long>(c)] = volumeRate[c] / volumes[c];
     }
     if (firstStep) {
-        gas.voidageOld = gas.voidage;
-        gas.voidageOldOld = gas.voidage;
+        gas.voidageOld->get() = voidage;
+        gas.voidageOldOld->get() = voidage;
     }
 }
 } // namespace cgdem::coupling

@@ -12,10 +12,10 @@ std::vector<graph::Task> makeTasks(const CaseParams& params, graph::SimulationSt
     task.name = "coupling.smoothing";
     task.reads = {"coupling.solids"};
     task.writes = {"coupling.voidage"};
-    task.body = [&coupling, &state](const graph::StepContext& context) {
+    task.body = [&coupling, gas = std::make_shared<GasLink>(state.fields)](const graph::StepContext& context) {
         coupling.smooth();
         coupling.finishVoidage();
-        giveVoidageToGas(coupling, gasSolverOf(state), context.step == 0);
+        giveVoidageToGas(coupling, *gas, context.step == 0);
     };
     return {task};
 }

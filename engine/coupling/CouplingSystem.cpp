@@ -227,8 +227,8 @@ void CouplingSystem::exchange(std::size_t nParcels, const std::vector<std::int32
     // gas was charged, Σ V (S − K u^{n+1}) Δt, against what the parcels received, the prediction handed
     // over plus each parcel's impulse beyond it.
     if (received && received->enabled() && dt > 0.0) {
-        for (std::size_t i = 0; i < received->unchargedImpulse.size(); ++i)
-            if (received->couplingCell[i] >= 0) receivedByParcels_ += received->unchargedImpulse[i];
+        for (std::size_t i = 0; i < received->unchargedImpulse().size(); ++i)
+            if (received->couplingCell()[i] >= 0) receivedByParcels_ += received->unchargedImpulse()[i];
         for (const Vec3& j : received->removedImpulse) receivedByParcels_ += j;
         receivedByParcels_ += predictedImpulse_;
         for (std::size_t c = 0; c < nCells; ++c) {

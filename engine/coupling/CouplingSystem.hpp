@@ -4,7 +4,7 @@
 //   parcel) → computeDrag (K_i, drag and pressure-gradient force per parcel) → exchange (cell K_k and the
 //   explicit source for the gas, the held fluid force for the DEM).
 // It works on plain arrays (cell velocity and pressure gradient of the gas, parcel columns of the DEM),
-// so tests drive it without a task graph; the effects (Coupling*Effect.cpp) wire it to GasSolver and
+// so tests drive it without a task graph; the effects (Coupling*Effect.cpp) wire it to the gas's fields and
 // DemSystem. All cell sums run serially in parcel order: results are bitwise independent of threads.
 #include <filesystem>
 #include <iosfwd>

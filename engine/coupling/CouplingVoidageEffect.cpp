@@ -16,11 +16,11 @@ std::vector<graph::Task> makeTasks(const CaseParams& params, graph::SimulationSt
     task.name = "coupling.voidage";
     task.reads = {"dem.cells"};
     task.writes = {smoothed ? "coupling.solids" : "coupling.voidage"};
-    task.body = [&coupling, &dem, &state, smoothed](const graph::StepContext& context) {
+    task.body = [&coupling, &dem, gas = std::make_shared<GasLink>(state.fields), smoothed](const graph::StepContext& context) {
         coupling.mapVoidage(dem.parcels);
         if (smoothed) return;
         coupling.finishVoidage();
-        giveVoidageToGas(coupling, gasSolverOf(state), context.step == 0);
+        giveVoidageToGas(coupling, *gas, context.step == 0);
     };
     return {task};
 }

@@ -13,7 +13,7 @@ namespace ck = graph::checkpoint;
 
 namespace {
 // Bumped whenever the layout below changes; io/Checkpoint's file version covers only the framing.
-constexpr std::uint32_t kDemSectionLayout = 3;   // 3: pair and wall overlap maxima apart
+constexpr std::uint32_t kDemSectionLayout = 4;   // 4: parcel columns in the field section
 
 // A column that is either unused (empty) or one entry per parcel / pair.
 template <class T>
@@ -55,7 +55,7 @@ void NeighbourList::loadCheckpoint(std::istream& in, std::size_t parcelCount) {
 
 void DemSystem::saveCheckpoint(std::ostream& out) const {
     ck::write(out, kDemSectionLayout);
-    parcels.saveCheckpoint(out);
+    // The parcel columns (core and registered) are the field store's section (FieldStore::saveCheckpoint).
     fluid.saveCheckpoint(out);
     column::write(out, wallParcels);
     column::write(out, wallForce);
@@ -84,9 +84,8 @@ void DemSystem::loadCheckpoint(std::istream& in) {
     const auto layout = ck::read<std::uint32_t>(in);
     if (layout != kDemSectionLayout)
         throw std::runtime_error(fmt::format("DEM section layout {}, this cgdem reads layout {}", layout, kDemSectionLayout));
-    parcels.loadCheckpoint(in);
-    const std::size_t n = parcels.size();
-    fluid.loadCheckpoint(in, n);
+    const std::size_t n = parcels.size();   // restored by the field section, read before this one
+    fluid.loadCheckpoint(in);
     column::read(in, wallParcels);
     for (std::size_t k = 0; k < wallParcels.size(); ++k)
         if (wallParcels[k] >= n || (k > 0 && wallParcels[k] <= wallParcels[k - 1]))
@@ -157,6 +156,7 @@ void WallContacts::loadCheckpoint(std::istream& in) {
     readOptional(in, slotNormal_, n * kSlots, "walls.slot_normal");
     readOptional(in, slotSpring_, n * kSlots, "walls.slot_spring");
     readOptional(in, slotRollingSpring_, n * kSlots, "walls.slot_rolling_spring");
+    parcelOrderSeen_ = dem_->parcels.store.parcelOrderVersion();   // the restored indices are current
 }
 
 void registerDemCheckpoint(graph::SimulationState& state, DemSystem& dem) {

@@ -35,14 +35,22 @@ std::vector<graph::Task> makeDemTasks(const CaseParams& params, graph::Simulatio
     std::vector<graph::Task> tasks;
     auto task = [&](std::string name, std::vector<std::string> reads, std::vector<std::string> previous,
                     std::vector<std::string> writes, std::function<void(const StepContext&)> body) {
-        tasks.push_back({std::move(name), std::move(reads), std::move(previous), std::move(writes), std::move(body)});
+        graph::Task t;
+        t.name = std::move(name);
+        t.reads = std::move(reads);
+        t.readsPrevious = std::move(previous);
+        t.writes = std::move(writes);
+        t.body = std::move(body);
+        tasks.push_back(std::move(t));
     };
-    // Sequential coupling: the sub-steps wait for the gas step and its velocity at the parcels.
-    std::vector<std::string> driftReads;
-    if (params.gas && params.coupling.scheme == "sequential") driftReads.push_back("coupling.gas_at_parcels");
-    task("dem.drift", driftReads, {"dem.force", "dem.velocity"}, {"dem.position"},
+    task("dem.drift", {}, {"dem.force", "dem.velocity"}, {"dem.position"},
          [&dem](const StepContext& c) { dem.drift(c.dt); });
-    task("dem.neighbours", {"dem.position"}, {}, {"dem.neighbours"}, [&dem](const StepContext&) { dem.updateNeighbours(); });
+    // Sequential coupling (coupling.sequential): the sub-steps wait for the gas step and its velocity at the parcels.
+    tasks.back().optionalReads = {"coupling.gas_at_parcels"};
+    // The rebuild may sort the parcels: every parcel column is reordered (dem.parcel_order), so a sub-step task
+    // of another effect that indexes parcel columns reads dem.parcel_order to run after it.
+    task("dem.neighbours", {"dem.position"}, {}, {"dem.neighbours", "dem.parcel_order"},
+         [&dem](const StepContext&) { dem.updateNeighbours(); });
     task("dem.pair_contacts", {"dem.neighbours"}, {}, {"dem.pair_contacts"},
          [&dem](const StepContext& c) { dem.computePairContacts(c.dt); });
     std::vector<std::string> gathered{"dem.pair_contacts"};
@@ -56,9 +64,8 @@ std::vector<graph::Task> makeDemTasks(const CaseParams& params, graph::Simulatio
              [&dem](const StepContext& c) { dem.computeRolling(c.dt); });
         gathered.push_back("dem.rolling");
     }
-    std::vector<std::string> previous;
-    if (params.gas) previous.push_back("coupling.fluid_force");
-    task("dem.gather", gathered, previous, {"dem.force"}, [&dem](const StepContext&) { dem.gather(); });
+    task("dem.gather", gathered, {}, {"dem.force"}, [&dem](const StepContext&) { dem.gather(); });
+    tasks.back().optionalReadsPrevious = {"coupling.fluid_force"};   // the gas's forces, in a coupled scene
     task("dem.integrate", {"dem.force"}, {}, {"dem.velocity"},
          [&dem](const StepContext& c) { dem.finish(c.dt, c.step); });
     return tasks;

@@ -133,42 +133,34 @@ std::span<const double> flat(const std::vector<Vec3>& v) { return {v.empty() ? n
 
 DemSystem& demSystemOf(const CaseParams& params, graph::SimulationState& state) {
     if (DemSystem* existing = state.find<DemSystem>()) return *existing;
-    DemSystem& dem = state.emplace<DemSystem>(DemSettings::fromParams(params));
+    DemSystem& dem = state.emplace<DemSystem>(DemSettings::fromParams(params), state.fields);
     if (state.mesh) fillFromParams(dem, params, *state.mesh);
     state.demDt = dem.settings().dt;
-    state.memory.push_back({"parcels", [&dem] { return dem.memoryBytes(); }});
+    // The parcel columns are reported with the store's fields; this is the rest (neighbour list, pair columns).
+    state.memory.push_back({"dem", [&dem] { return dem.memoryBytes() - dem.parcels.memoryBytes(); }});
     registerDemCheckpoint(state, dem);
 
-    // Output: parcels_*.vtp columns. Diameters are derived, so they live in a buffer refreshed on demand.
-    auto diameter = std::make_shared<std::vector<double>>();
+    // Output: the parcel columns with an output name (ParcelArrays.cpp) and what is derived from them. The
+    // contacts' share (pairs and walls) of the force: without gravity and the gas's pressure force; the drag
+    // is an array of its own in coupled runs.
     state.parcelPositions = [&dem] { return flat(dem.parcels.position); };
-    auto& fields = state.parcelFields;
-    fields.push_back({"diameter", 1, [&dem, diameter] {
-                          diameter->resize(dem.parcels.size());
-                          for (std::size_t i = 0; i < diameter->size(); ++i) (*diameter)[i] = 2.0 * dem.parcels.radius[i];
-                          return std::span<const double>(*diameter);
-                      }, {}});
-    fields.push_back({"primary_diameter", 1, [&dem] { return std::span<const double>(dem.parcels.primaryDiameter); }, {}});
-    fields.push_back({"scale_factor", 1, [&dem] { return std::span<const double>(dem.parcels.scaleFactor); }, {}});
-    fields.push_back({"mass", 1, [&dem] { return std::span<const double>(dem.parcels.mass); }, {}});
-    fields.push_back({"velocity", 3, [&dem] { return flat(dem.parcels.velocity); }, {}});
-    fields.push_back({"force", 3, [&dem] { return flat(dem.parcels.force); }, {}});
-    // The contacts' share (pairs and walls) of the force: without gravity and the gas's pressure force;
-    // the drag is an array of its own in coupled runs. Derived at output time, no per-parcel column.
     auto contactForce = std::make_shared<std::vector<double>>();
-    fields.push_back({"contact_force", 3, [&dem, contactForce] {
-                          const Vec3 g = dem.settings().gravity;
-                          contactForce->resize(3 * dem.parcels.size());
-                          for (std::size_t i = 0; i < dem.parcels.size(); ++i) {
-                              Vec3 f = dem.parcels.force[i] - dem.parcels.mass[i] * g;
-                              if (dem.fluid.enabled()) f -= dem.fluid.heldForce[i];
-                              for (int d = 0; d < 3; ++d) (*contactForce)[3 * i + d] = f[d];
-                          }
-                          return std::span<const double>(*contactForce);
-                      }, {}});
-    if (dem.parcels.rotation)
-        fields.push_back({"angular_velocity", 3, [&dem] { return flat(dem.parcels.angularVelocity); }, {}});
-    fields.push_back({"id", 1, {}, [&dem] { return std::span<const std::int64_t>(dem.parcels.id); }});
+    graph::FieldSpec contact;
+    contact.name = "dem.contact_force";
+    contact.owner = "dem";
+    contact.location = graph::Location::Parcel;
+    contact.outputName = "contact_force";
+    contact.unit = "N";
+    state.fields.declareDerived(std::move(contact), 3, [&dem, contactForce] {
+        const Vec3 g = dem.settings().gravity;
+        contactForce->resize(3 * dem.parcels.size());
+        for (std::size_t i = 0; i < dem.parcels.size(); ++i) {
+            Vec3 f = dem.parcels.force[i] - dem.parcels.mass[i] * g;
+            if (dem.fluid.enabled()) f -= dem.fluid.heldForce()[i];
+            for (int d = 0; d < 3; ++d) (*contactForce)[3 * i + d] = f[d];
+        }
+        return std::span<const double>(*contactForce);
+    });
 
     // Summary: counts that must balance, and health.
     auto& counts = state.summaryCounts;

@@ -125,8 +125,13 @@ bool DemSettings::needsRolling() const {
            std::any_of(wallMaterials.begin(), wallMaterials.end(), [](const WallMaterial& w) { return w.rollingFriction > 0.0; });
 }
 
-DemSystem::DemSystem(DemSettings settings)
-    : parcels(settings.rotation), settings_(std::move(settings)), model_(makeContactModel(settings_.contactModel)),
+DemSystem::DemSystem(DemSettings settings) : DemSystem(std::move(settings), nullptr) {}
+
+DemSystem::DemSystem(DemSettings settings, graph::FieldStore& store) : DemSystem(std::move(settings), &store) {}
+
+DemSystem::DemSystem(DemSettings settings, graph::FieldStore* store)
+    : ownStore_(store ? nullptr : std::make_unique<graph::FieldStore>()), parcels(store ? *store : *ownStore_, settings.rotation),
+      fluid(parcels.store), settings_(std::move(settings)), model_(makeContactModel(settings_.contactModel)),
       rolling_(settings_.needsRolling() ? makeRollingModel(settings_.rollingModel) : nullptr),
       law_(*model_, settings_.coarseGraining.contactLawScale(), settings_.coarseGraining.forceExponent) {
     if (rolling_ && !settings_.rotation)
@@ -170,7 +175,6 @@ std::size_t DemSystem::insert(const Vec3& position, const Vec3& velocity, double
     const double radius = 0.5 * l * primaryDiameter;
     const double mass = settings_.density * (4.0 / 3.0) * M_PI * radius * radius * radius;
     const std::size_t i = parcels.add(position, velocity, radius, mass, primaryDiameter, l, 0, nextId_++);
-    fluid.pushParcel();
     ++counters.inserted;
     forcesCurrent_ = false;
     neighbours.invalidate();
@@ -185,15 +189,9 @@ void DemSystem::remove(const std::vector<char>& removeMask, bool exited) {
         removed += removeMask[i] ? 1 : 0;
     }
     if (removed == 0) return;
-    parcels.compact(keep);
-    fluid.compact(keep);
+    parcels.compact(keep);   // every parcel column of the store
     (exited ? counters.exited : counters.lost) += removed;
     clearWallForces();
-    if (onReorder) {
-        std::vector<std::size_t> order;
-        for (std::size_t i = 0; i < keep.size(); ++i) if (keep[i]) order.push_back(i);
-        onReorder(order);
-    }
     neighbours.invalidate();   // indices changed; the history is keyed by ids and survives the rebuild
 }
 
@@ -317,10 +315,8 @@ void DemSystem::updateNeighbours() {
     if (settings_.sortInterval > 0 && rebuildsSinceSort_++ % settings_.sortInterval == 0 && parcels.size() > 1) {
         const double maxRadius = *std::max_element(parcels.radius.begin(), parcels.radius.end());
         const std::vector<std::size_t> order = NeighbourList::spatialOrder(parcels, 2.0 * maxRadius + skin);
-        parcels.permute(order);
-        fluid.permute(order);
+        parcels.permute(order);   // every parcel column of the store
         clearWallForces();
-        if (onReorder) onReorder(order);
     }
     neighbours.build(parcels, skin);
     oldIds_ = parcels.id;
@@ -438,7 +434,7 @@ void DemSystem::gather() {
                 ++wall;
             }
             force += parcels.mass[i] * g;
-            if (withFluid) force += fluid.heldForce[i];   // the drag joins in finish()
+            if (withFluid) force += fluid.heldForce()[i];   // the drag joins in finish()
             parcels.force[i] = force;
             if (rotation) parcels.torque[i] = torque;
         }
@@ -455,9 +451,9 @@ void DemSystem::computeForces() {
     if (fluid.enabled()) {
         tbb::parallel_for(Range(0, parcels.size(), grain), [&](const Range& r) {
             for (std::size_t i = r.begin(); i < r.end(); ++i) {
-                const double k = fluid.dragCoefficient[i];
-                if (k > 0.0) fluid.dragForce[i] = k * (fluid.gasVelocity[i] - parcels.velocity[i]);
-                parcels.force[i] += fluid.dragForce[i];
+                const double k = fluid.dragCoefficient()[i];
+                if (k > 0.0) fluid.dragForce()[i] = k * (fluid.gasVelocity()[i] - parcels.velocity[i]);
+                parcels.force[i] += fluid.dragForce()[i];
             }
         });
     }
@@ -465,12 +461,12 @@ void DemSystem::computeForces() {
 
 Vec3 DemSystem::averageNonFluidForce(std::size_t i) const {
     if (!fluid.enabled() || !(fluid.elapsed > 0.0)) return nonFluidForce(i);
-    return fluid.otherImpulse[i] / fluid.elapsed;
+    return fluid.otherImpulse()[i] / fluid.elapsed;
 }
 
 Vec3 DemSystem::nonFluidForce(std::size_t i) const {
     if (!fluid.enabled()) return parcels.force[i];
-    return parcels.force[i] - fluid.heldForce[i] - fluid.dragForce[i];
+    return parcels.force[i] - fluid.heldForce()[i] - fluid.dragForce()[i];
 }
 
 void DemSystem::updateFluidGasVelocity(const std::vector<Vec3>& gasVelocity) {
@@ -478,12 +474,12 @@ void DemSystem::updateFluidGasVelocity(const std::vector<Vec3>& gasVelocity) {
         throw std::logic_error("DemSystem::updateFluidGasVelocity: no fluid forces or columns of another parcel count");
     const bool current = forcesCurrent_;
     tbb::parallel_for(std::size_t(0), parcels.size(), [&](std::size_t i) {
-        fluid.gasVelocity[i] = gasVelocity[i];
-        const double k = fluid.dragCoefficient[i];
+        fluid.gasVelocity()[i] = gasVelocity[i];
+        const double k = fluid.dragCoefficient()[i];
         if (!(k > 0.0)) return;   // a held drag keeps its prediction
         const Vec3 drag = k * (gasVelocity[i] - parcels.velocity[i]);
-        if (current) parcels.force[i] += drag - fluid.dragForce[i];
-        fluid.dragForce[i] = drag;
+        if (current) parcels.force[i] += drag - fluid.dragForce()[i];
+        fluid.dragForce()[i] = drag;
     });
 }
 
@@ -494,18 +490,18 @@ void DemSystem::setFluidForces(const std::vector<Vec3>& pressureForce, const std
     if (pressureForce.size() != n || coefficient.size() != n || gasVelocity.size() != n || predictedDrag.size() != n ||
         cells.size() != n)
         throw std::logic_error("DemSystem::setFluidForces: columns of another parcel count");
-    if (!fluid.enabled()) fluid.enable(n);
+    if (!fluid.enabled()) fluid.enable();
     const bool current = forcesCurrent_;
     for (std::size_t i = 0; i < n; ++i) {
         const Vec3 other = current ? nonFluidForce(i) : Vec3::Zero();
-        fluid.heldForce[i] = pressureForce[i];
-        fluid.dragCoefficient[i] = coefficient[i];
-        fluid.gasVelocity[i] = gasVelocity[i];
-        fluid.dragForce[i] = coefficient[i] > 0.0 ? Vec3(coefficient[i] * (gasVelocity[i] - parcels.velocity[i])) : predictedDrag[i];
-        fluid.couplingCell[i] = cells[i];
-        fluid.unchargedImpulse[i] = -dt * predictedDrag[i];
-        fluid.otherImpulse[i].setZero();
-        if (current) parcels.force[i] = other + fluid.heldForce[i] + fluid.dragForce[i];
+        fluid.heldForce()[i] = pressureForce[i];
+        fluid.dragCoefficient()[i] = coefficient[i];
+        fluid.gasVelocity()[i] = gasVelocity[i];
+        fluid.dragForce()[i] = coefficient[i] > 0.0 ? Vec3(coefficient[i] * (gasVelocity[i] - parcels.velocity[i])) : predictedDrag[i];
+        fluid.couplingCell()[i] = cells[i];
+        fluid.unchargedImpulse()[i] = -dt * predictedDrag[i];
+        fluid.otherImpulse()[i].setZero();
+        if (current) parcels.force[i] = other + fluid.heldForce()[i] + fluid.dragForce()[i];
     }
     fluid.clearRemoved();
     fluid.elapsed = 0.0;
@@ -520,12 +516,12 @@ void DemSystem::drift(double dt) {
         Range(0, parcels.size(), grain), stale,
         [&](const Range& r, bool moved) {
             for (std::size_t i = r.begin(); i < r.end(); ++i) {
-                if (withFluid && fluid.dragCoefficient[i] > 0.0) {
+                if (withFluid && fluid.dragCoefficient()[i] > 0.0) {
                     // The implicit drag acts in finish() only (FluidForces.hpp).
-                    parcels.velocity[i] += (0.5 * dt / parcels.mass[i]) * (parcels.force[i] - fluid.dragForce[i]);
+                    parcels.velocity[i] += (0.5 * dt / parcels.mass[i]) * (parcels.force[i] - fluid.dragForce()[i]);
                 } else {
                     parcels.velocity[i] += (0.5 * dt / parcels.mass[i]) * parcels.force[i];
-                    if (withFluid) fluid.unchargedImpulse[i] += (0.5 * dt) * fluid.dragForce[i];
+                    if (withFluid) fluid.unchargedImpulse()[i] += (0.5 * dt) * fluid.dragForce()[i];
                 }
                 parcels.position[i] += dt * parcels.velocity[i];
                 if (rotation) parcels.angularVelocity[i] += (0.5 * dt / parcels.inertia[i]) * parcels.torque[i];
@@ -548,20 +544,20 @@ void DemSystem::finish(double dt, long step) {
             for (std::size_t i = r.begin(); i < r.end(); ++i) {
                 const double halfKick = 0.5 * dt / parcels.mass[i];
                 if (withFluid) {
-                    fluid.otherImpulse[i] += dt * (parcels.force[i] - fluid.heldForce[i]);
-                    const double k = fluid.dragCoefficient[i];
+                    fluid.otherImpulse()[i] += dt * (parcels.force[i] - fluid.heldForce()[i]);
+                    const double k = fluid.dragCoefficient()[i];
                     if (k > 0.0) {
                         // Backward Euler of the drag over the whole sub-step (FluidForces.hpp).
                         const double kick = 2.0 * halfKick;
-                        parcels.velocity[i] = (parcels.velocity[i] + halfKick * parcels.force[i] + kick * k * fluid.gasVelocity[i]) /
+                        parcels.velocity[i] = (parcels.velocity[i] + halfKick * parcels.force[i] + kick * k * fluid.gasVelocity()[i]) /
                                               (1.0 + kick * k);
-                        fluid.dragForce[i] = k * (fluid.gasVelocity[i] - parcels.velocity[i]);
-                        fluid.unchargedImpulse[i] += dt * fluid.dragForce[i];
+                        fluid.dragForce()[i] = k * (fluid.gasVelocity()[i] - parcels.velocity[i]);
+                        fluid.unchargedImpulse()[i] += dt * fluid.dragForce()[i];
                     } else {
-                        parcels.velocity[i] += halfKick * (parcels.force[i] + fluid.dragForce[i]);
-                        fluid.unchargedImpulse[i] += (0.5 * dt) * fluid.dragForce[i];
+                        parcels.velocity[i] += halfKick * (parcels.force[i] + fluid.dragForce()[i]);
+                        fluid.unchargedImpulse()[i] += (0.5 * dt) * fluid.dragForce()[i];
                     }
-                    parcels.force[i] += fluid.dragForce[i];
+                    parcels.force[i] += fluid.dragForce()[i];
                 } else {
                     parcels.velocity[i] += halfKick * parcels.force[i];
                 }

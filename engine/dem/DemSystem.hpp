@@ -67,8 +67,13 @@ struct DemCounters {
 };
 
 class DemSystem {
+    // A system built without a run's store (a test, a tool) owns one; declared first, as parcels live in it.
+    std::unique_ptr<graph::FieldStore> ownStore_;
+
 public:
     explicit DemSystem(DemSettings settings);
+    // The parcel columns are declared in `store` (a run's SimulationState::fields).
+    DemSystem(DemSettings settings, graph::FieldStore& store);
     DemSystem(const DemSystem&) = delete;
     DemSystem& operator=(const DemSystem&) = delete;
 
@@ -111,9 +116,8 @@ public:
     std::function<void(double dt)> wallContacts;
     std::vector<std::uint32_t> wallParcels;
     std::vector<Vec3> wallForce, wallTorque;
-    // Called with the new order when parcels are sorted or removed (new index k = old order[k]), so that
-    // per-parcel state kept elsewhere (wall contact history) can follow.
-    std::function<void(const std::vector<std::size_t>&)> onReorder;
+    // Sorting and removal move every parcel column of the store; state indexed by parcel elsewhere (the wall
+    // contacts' near-wall list) compares FieldStore::parcelOrderVersion.
 
     // All phases in order: a pure-DEM sub-step without the task graph.
     void step(double dt, long stepIndex = 0);
@@ -163,6 +167,7 @@ public:
     void loadCheckpoint(std::istream& in);
 
 private:
+    DemSystem(DemSettings settings, graph::FieldStore* store);
     void clearWallForces();
     // Effective radius and mass of a contact with this system's material and damping.
     PairProperties contactProperties(double radius, double mass, double youngs, double shear) const;

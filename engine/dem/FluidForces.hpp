@@ -27,36 +27,46 @@
 
 namespace cgdem::dem {
 
-struct FluidForces {
-    std::vector<Vec3> heldForce;              // [N]
-    std::vector<double> dragCoefficient;      // K_i [kg/s]
-    std::vector<Vec3> gasVelocity;            // u [m/s]
-    std::vector<Vec3> dragForce;              // drag at the parcel's current velocity [N]
-    std::vector<Vec3> unchargedImpulse;       // ∫ drag dt − Δt F_predicted since the last coupling [N s]
-    std::vector<std::int32_t> couplingCell;   // the cell the parcel exchanged momentum with, −1 = none
+// The per-parcel columns are fields of the run's store (Location::Parcel, owner "coupling"), declared by
+// enable(): they move with the parcels, are checkpointed and reported with every other field.
+class FluidForces {
+public:
+    explicit FluidForces(graph::FieldStore& store) : store_(store) {}
+
+    std::vector<Vec3>& heldForce() const { return *heldForce_; }             // [N]
+    std::vector<double>& dragCoefficient() const { return *dragCoefficient_; }   // K_i [kg/s]
+    std::vector<Vec3>& gasVelocity() const { return *gasVelocity_; }         // u [m/s]
+    std::vector<Vec3>& dragForce() const { return *dragForce_; }             // drag at the parcel's current velocity [N]
+    std::vector<Vec3>& unchargedImpulse() const { return *unchargedImpulse_; }   // ∫ drag dt − Δt F_predicted since the last coupling [N s]
+    std::vector<std::int32_t>& couplingCell() const { return *couplingCell_; }   // the cell the parcel exchanged momentum with, −1 = none
     // ∫ F_other dt (contacts, walls, gravity) since the last coupling over `elapsed` seconds: the coupling
     // predicts the drag of the next gas step with this average, not with one sub-step's contact force,
     // which fluctuates on the contact time scale and would hand the gas the contact network's noise.
-    std::vector<Vec3> otherImpulse;           // [N s]
+    std::vector<Vec3>& otherImpulse() const { return *otherImpulse_; }       // [N s]
     double elapsed = 0.0;                     // [s]
     // Uncharged impulse of parcels removed since the last coupling, with their coupling cell.
     std::vector<Vec3> removedImpulse;
     std::vector<std::int32_t> removedCell;
 
-    bool enabled() const { return enabled_; }
-    void enable(std::size_t parcelCount);     // a coupled run: one zero entry per parcel
-    void pushParcel();
-    void compact(const std::vector<char>& keep);   // keeps impulses of the removed ones
-    void permute(const std::vector<std::size_t>& order);
+    bool enabled() const { return heldForce_ != nullptr; }
+    // A coupled run: declares the columns (zero for every parcel present) and the removal hook that keeps
+    // the uncharged impulse of a leaving parcel.
+    void enable();
     void clearRemoved();                      // at a coupling, after the gas was charged
 
-    std::size_t memoryBytes() const;
-    std::size_t bytesPerParcel() const;
+    std::size_t memoryBytes() const;          // the removed parcels' impulses (the columns are the store's)
     void saveCheckpoint(std::ostream& out) const;
-    void loadCheckpoint(std::istream& in, std::size_t parcelCount);
+    void loadCheckpoint(std::istream& in);
 
 private:
-    bool enabled_ = false;
+    graph::FieldStore& store_;
+    std::vector<Vec3>* heldForce_ = nullptr;
+    std::vector<double>* dragCoefficient_ = nullptr;
+    std::vector<Vec3>* gasVelocity_ = nullptr;
+    std::vector<Vec3>* dragForce_ = nullptr;
+    std::vector<Vec3>* unchargedImpulse_ = nullptr;
+    std::vector<std::int32_t>* couplingCell_ = nullptr;
+    std::vector<Vec3>* otherImpulse_ = nullptr;
 };
 
 } // namespace cgdem::dem

@@ -1,105 +1,85 @@
 #include "engine/dem/ParcelArrays.hpp"
 
-#include <stdexcept>
-
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-
-#include "engine/dem/ColumnStream.hpp"
-
 namespace cgdem::dem {
 
 namespace {
-// Applies f to every allocated column; the one place that lists them, so add/compact/permute/memory
-// cannot forget a column.
-template <class Arrays, class F>
-void forEachColumn(Arrays& p, F&& f) {
-    f(p.position);
-    f(p.velocity);
-    f(p.force);
-    f(p.radius);
-    f(p.mass);
-    f(p.primaryDiameter);
-    f(p.scaleFactor);
-    f(p.material);
-    f(p.cell);
-    f(p.id);
-    if (p.rotation) {
-        f(p.angularVelocity);
-        f(p.torque);
-        f(p.inertia);
-    }
+template <class T>
+std::vector<T>& column(graph::FieldStore& store, const char* name, const char* output, bool checkpointed, const char* unit,
+                       T initial = T{}) {
+    graph::FieldSpec spec;
+    spec.name = name;
+    spec.owner = "dem";
+    spec.location = graph::Location::Parcel;
+    spec.outputName = output;
+    spec.checkpointed = checkpointed;
+    spec.unit = unit;
+    return store.declare<T>(std::move(spec), 0, initial).values();
 }
 } // namespace
 
+// Declaration order is output order in the .vtp files. Every core column is carried across steps.
+ParcelArrays::ParcelArrays(bool withRotation) : ParcelArrays(*new graph::FieldStore, withRotation) {
+    ownStore_.reset(&store);
+}
+
+ParcelArrays::ParcelArrays(graph::FieldStore& fieldStore, bool withRotation)
+    : store(fieldStore), rotation(withRotation),
+      position(column<Vec3>(store, "dem.position", "", true, "m", Vec3::Zero())),
+      velocity(column<Vec3>(store, "dem.velocity", "velocity", true, "m/s", Vec3::Zero())),
+      force(column<Vec3>(store, "dem.force", "force", true, "N", Vec3::Zero())),
+      radius(column<double>(store, "dem.radius", "", true, "m")),
+      mass(column<double>(store, "dem.mass", "mass", true, "kg")),
+      primaryDiameter(column<double>(store, "dem.primary_diameter", "primary_diameter", true, "m")),
+      scaleFactor(column<double>(store, "dem.scale_factor", "scale_factor", true, "1")),
+      material(column<std::uint16_t>(store, "dem.material", "", true, "")),
+      cell(column<std::int32_t>(store, "dem.cell", "", true, "", -1)),
+      id(column<ParcelId>(store, "dem.id", "id", true, "")),
+      angularVelocity(withRotation ? column<Vec3>(store, "dem.angular_velocity", "angular_velocity", true, "rad/s", Vec3::Zero())
+                                   : noRotationVectors_[0]),
+      torque(withRotation ? column<Vec3>(store, "dem.torque", "", true, "N m", Vec3::Zero()) : noRotationVectors_[1]),
+      inertia(withRotation ? column<double>(store, "dem.inertia", "", true, "kg m2") : noInertia_) {
+    // Derived for output: the diameter from the radius.
+    auto diameter = std::make_shared<std::vector<double>>();
+    graph::FieldSpec spec;
+    spec.name = "dem.diameter";
+    spec.owner = "dem";
+    spec.location = graph::Location::Parcel;
+    spec.outputName = "diameter";
+    spec.unit = "m";
+    store.declareDerived(std::move(spec), 1, [radii = &radius, diameter] {
+        diameter->resize(radii->size());
+        for (std::size_t i = 0; i < diameter->size(); ++i) (*diameter)[i] = 2.0 * (*radii)[i];
+        return std::span<const double>(*diameter);
+    });
+}
+
+ParcelArrays::ParcelArrays(ParcelArrays&& o) noexcept
+    : ownStore_(std::move(o.ownStore_)), store(o.store), rotation(o.rotation), position(o.position), velocity(o.velocity),
+      force(o.force), radius(o.radius), mass(o.mass), primaryDiameter(o.primaryDiameter), scaleFactor(o.scaleFactor),
+      material(o.material), cell(o.cell), id(o.id),
+      angularVelocity(o.rotation ? o.angularVelocity : noRotationVectors_[0]),
+      torque(o.rotation ? o.torque : noRotationVectors_[1]), inertia(o.rotation ? o.inertia : noInertia_) {}
+
 std::size_t ParcelArrays::add(const Vec3& x, const Vec3& v, double parcelRadius, double parcelMass, double d0,
                               double l, std::uint16_t materialIndex, ParcelId parcelId) {
-    position.push_back(x);
-    velocity.push_back(v);
-    force.push_back(Vec3::Zero());
-    radius.push_back(parcelRadius);
-    mass.push_back(parcelMass);
-    primaryDiameter.push_back(d0);
-    scaleFactor.push_back(l);
-    material.push_back(materialIndex);
-    cell.push_back(-1);
-    id.push_back(parcelId);
-    if (rotation) {
-        angularVelocity.push_back(Vec3::Zero());
-        torque.push_back(Vec3::Zero());
-        inertia.push_back(0.4 * parcelMass * parcelRadius * parcelRadius);
-    }
-    return position.size() - 1;
-}
-
-void ParcelArrays::reserve(std::size_t n) {
-    forEachColumn(*this, [n](auto& column) { column.reserve(n); });
-}
-
-void ParcelArrays::compact(const std::vector<char>& keep) {
-    if (keep.size() != size()) throw std::logic_error("ParcelArrays::compact: mask size differs from parcel count");
-    forEachColumn(*this, [&](auto& column) {
-        std::size_t out = 0;
-        for (std::size_t i = 0; i < column.size(); ++i)
-            if (keep[i]) column[out++] = column[i];
-        column.resize(out);
-    });
-}
-
-void ParcelArrays::permute(const std::vector<std::size_t>& order) {
-    if (order.size() != size()) throw std::logic_error("ParcelArrays::permute: order size differs from parcel count");
-    forEachColumn(*this, [&](auto& column) {
-        const auto copy = column;
-        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, order.size(), 4096), [&](const tbb::blocked_range<std::size_t>& r) {
-            for (std::size_t k = r.begin(); k < r.end(); ++k) column[k] = copy[order[k]];
-        });
-    });
+    const std::size_t i = store.appendParcels(1);
+    position[i] = x;
+    velocity[i] = v;
+    radius[i] = parcelRadius;
+    mass[i] = parcelMass;
+    primaryDiameter[i] = d0;
+    scaleFactor[i] = l;
+    material[i] = materialIndex;
+    id[i] = parcelId;
+    if (rotation) inertia[i] = 0.4 * parcelMass * parcelRadius * parcelRadius;
+    return i;
 }
 
 std::size_t ParcelArrays::memoryBytes() const {
     std::size_t bytes = 0;
-    forEachColumn(*this, [&](const auto& column) { bytes += column.capacity() * sizeof(column[0]); });
+    for (int f = 0; f < store.size(); ++f)
+        if (store.spec(f).location == graph::Location::Parcel) bytes += store.bytes(f);
     return bytes;
-}
-
-std::size_t ParcelArrays::bytesPerParcel() const {
-    std::size_t bytes = 0;
-    forEachColumn(*this, [&](const auto& column) { bytes += sizeof(column[0]); });
-    return bytes;
-}
-
-void ParcelArrays::saveCheckpoint(std::ostream& out) const {
-    graph::checkpoint::write<std::uint8_t>(out, rotation ? 1 : 0);
-    graph::checkpoint::write<std::uint64_t>(out, size());
-    forEachColumn(*this, [&](const auto& column) { column::write(out, column); });
-}
-
-void ParcelArrays::loadCheckpoint(std::istream& in) {
-    const bool savedRotation = graph::checkpoint::read<std::uint8_t>(in) != 0;
-    if (savedRotation != rotation)
-        throw std::runtime_error(fmt::format("parcels saved with rotation {}, this case has rotation {}", savedRotation, rotation));
-    const auto n = static_cast<std::size_t>(graph::checkpoint::read<std::uint64_t>(in));
-    forEachColumn(*this, [&](auto& column) { column::readSized(in, column, n, "parcels"); });
 }
 
 } // namespace cgdem::dem

@@ -54,8 +54,7 @@ WallContacts::WallContacts(DemSystem& dem, std::shared_ptr<const mesh::WallSurfa
     std::sort(edgeLookup_.begin(), edgeLookup_.end());
     for (const std::string& patch : s.patchNames) patchMaterial_.push_back(dem.wallMaterialIndex(patch));
     dem.wallContacts = [this](double dt) { compute(dt); };
-    // Sorting or removal renumbers the parcels: the near-wall list is rebuilt (slots follow by id).
-    dem.onReorder = [this](const std::vector<std::size_t>&) { candidateBuild_ = -1; };
+    parcelOrderSeen_ = dem.parcels.store.parcelOrderVersion();
 }
 
 std::int32_t WallContacts::edgeOf(mesh::Index a, mesh::Index b) const {
@@ -177,6 +176,11 @@ void WallContacts::refreshCandidates() {
 void WallContacts::compute(double dt) {
     auto& dem = *dem_;
     auto& P = dem.parcels;
+    // Sorting or removal renumbers the parcels: the near-wall list is rebuilt (slots follow by id).
+    if (parcelOrderSeen_ != dem.parcels.store.parcelOrderVersion()) {
+        parcelOrderSeen_ = dem.parcels.store.parcelOrderVersion();
+        candidateBuild_ = -1;
+    }
     if (candidateBuild_ != dem.neighbours.builds || nearIds_.size() != dem.wallParcels.size()) refreshCandidates();
     const std::size_t nNear = dem.wallParcels.size();
     const auto& S = *surface_;

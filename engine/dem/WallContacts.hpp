@@ -66,6 +66,7 @@ private:
     std::vector<std::pair<std::uint64_t, std::int32_t>> edgeLookup_;   // (vertex pair key, edge), sorted
     std::vector<int> patchMaterial_;   // wall material of each surface patch
     long candidateBuild_ = -1;
+    std::uint64_t parcelOrderSeen_ = 0;   // the store's parcel order version the near-wall indices belong to
     // Per near-wall parcel k (dem.wallParcels[k], increasing): its id, candidates, slots (kSlots each).
     std::vector<ParcelId> nearIds_;
     std::vector<std::uint32_t> candidateOffsets_, candidates_;

@@ -24,8 +24,8 @@ constexpr double kGasSpeedBound = 340.0;   // [m/s], about the speed of sound in
 
 // What the effect keeps between steps: the solver, interleaved copies for output, and run statistics.
 struct GasRun {
-    GasRun(std::shared_ptr<const mesh::Mesh> mesh, GasSettings settings, GasBoundary boundary)
-        : solver(std::move(mesh), std::move(settings), std::move(boundary)) {}
+    GasRun(std::shared_ptr<const mesh::Mesh> mesh, GasSettings settings, GasBoundary boundary, graph::FieldStore& store)
+        : solver(std::move(mesh), std::move(settings), std::move(boundary), &store) {}
     GasSolver solver;
     std::vector<double> velocityOut, pressureOut;
     GasStepReport last;
@@ -54,8 +54,10 @@ std::vector<graph::Task> makeGasTasks(const CaseParams& params, graph::Simulatio
     // Π scaling of the coarse graining (Jurtz Eq. 1): the parcels' gas has the viscosity l μ.
     if (params.particles && params.coarseGraining.propertyScaling == "pi") settings.viscosity *= params.coarseGraining.scaleFactor;
     GasBoundary boundary = GasBoundary::fromParams(*state.mesh, params.boundaries, settings.density, configName);
-    GasRun& run = state.emplace<GasRun>(state.mesh, settings, std::move(boundary));
-    state.emplace<GasSolver*>(&run.solver);   // for the coupling effects (state.find<GasSolver*>())
+    // Its fields go into the run's store, where the coupling finds them by name (engine/coupling/GasLink.hpp).
+    GasRun& run = state.emplace<GasRun>(state.mesh, settings, std::move(boundary), state.fields);
+    // For tests and tools that inspect the solver itself; no effect looks it up (they use its fields).
+    state.emplace<GasSolver*>(&run.solver);
     const bool coupled = params.particles.has_value();
     if (!coupled) {
         const double eps = params.gas->voidage;

@@ -37,8 +37,20 @@ namespace {
 constexpr double kCellsPerPressureAggregate = 64.0;
 } // namespace
 
-GasSolver::GasSolver(std::shared_ptr<const mesh::Mesh> mesh, GasSettings settings, GasBoundary boundary)
-    : mesh_(std::move(mesh)), settings_(std::move(settings)), boundary_(std::move(boundary)),
+namespace {
+VectorField& declarePressureGradient(graph::FieldStore& store, long cells) {
+    graph::FieldSpec spec;
+    spec.name = "gas.pressure_gradient";
+    spec.owner = "gas";
+    spec.location = graph::Location::Cell;
+    spec.unit = "Pa/m";   // recomputed every step: not carried
+    return store.declareValue<VectorField>(spec, VectorField::Zero(cells, 3)).get();
+}
+} // namespace
+
+GasSolver::GasSolver(std::shared_ptr<const mesh::Mesh> mesh, GasSettings settings, GasBoundary boundary, graph::FieldStore* store)
+    : ownStore_(store ? nullptr : std::make_unique<graph::FieldStore>()), store_(store ? *store : *ownStore_),
+      mesh_(std::move(mesh)), settings_(std::move(settings)), boundary_(std::move(boundary)),
       deltas_(FaceDeltas::fromMesh(*mesh_)), pattern_(MatrixPattern::fromMesh(*mesh_)),
       velocityBoundaryFaces_(boundaryMask(*mesh_, boundary_, false)),
       pressureBoundaryFaces_(boundaryMask(*mesh_, boundary_, true)),
@@ -47,9 +59,10 @@ GasSolver::GasSolver(std::shared_ptr<const mesh::Mesh> mesh, GasSettings setting
       pressureGradient_(*mesh_, deltas_, std::vector<char>(mesh_->nBoundaryFaces(), 1), gradientOrder_),
       voidageGradient_(*mesh_, deltas_, std::vector<char>(mesh_->nBoundaryFaces(), 0)),
       boundaryPressure_(mesh_->nBoundaryFaces(), 0.0),
-      state_(mesh_->nCells(), mesh_->nFaces(), mesh_->nBoundaryFaces()), momentum_(pattern_),
+      state_(store_, mesh_->nCells(), mesh_->nFaces(), mesh_->nBoundaryFaces()), momentum_(pattern_),
       pressureEquation_(pattern_), momentumSource_(VectorField::Zero(mesh_->nCells(), 3)),
-      pressureCoefficient_(ScalarField::Ones(mesh_->nCells())) {
+      pressureCoefficient_(ScalarField::Ones(mesh_->nCells())),
+      pressureGradientValues_(declarePressureGradient(store_, mesh_->nCells())) {
     const mesh::Mesh& m = *mesh_;
     bool anyNonOrthogonalFace = false;
     for (mesh::Index f = 0; f < m.nFaces() && !anyNonOrthogonalFace; ++f)
@@ -272,9 +285,9 @@ std::size_t GasSolver::memoryBytes() const {
     std::size_t oldGradients = 0;
     for (int i = 0; i < 3; ++i)
         oldGradients += sizeof(double) * static_cast<std::size_t>(oldVelocityGradients_[i].size() + oldOldVelocityGradients_[i].size());
-    return oldGradients + state_.memoryBytes() + deltas_.memoryBytes() + pattern_->memoryBytes() + velocityGradient_.memoryBytes() +
+    return oldGradients + deltas_.memoryBytes() + pattern_->memoryBytes() + velocityGradient_.memoryBytes() +
            pressureGradient_.memoryBytes() + voidageGradient_.memoryBytes() + momentum_.memoryBytes() +
-           pressureEquation_.memoryBytes() + (turbulence_ ? turbulence_->memoryBytes() : 0) + sizeof(double) * (cells * (3 + 1 + 9 + 3 + 3 + (gradientOrder_ == GradientOrder::Quadratic ? 24 : 0)) + boundaryPressure_.size());
+           pressureEquation_.memoryBytes() + (turbulence_ ? turbulence_->memoryBytes() : 0) + sizeof(double) * (cells * (1 + 9 + 3 + 3 + (gradientOrder_ == GradientOrder::Quadratic ? 24 : 0)) + boundaryPressure_.size());
 }
 
 } // namespace cgdem::gas

@@ -41,7 +41,10 @@ struct GasStepReport {
 
 class GasSolver {
 public:
-    GasSolver(std::shared_ptr<const mesh::Mesh> mesh, GasSettings settings, GasBoundary boundary);
+    // The fields (GasState, the pressure gradient) are declared in `store`, a run's SimulationState::fields;
+    // without one the solver owns a store of its own (tests, tools).
+    GasSolver(std::shared_ptr<const mesh::Mesh> mesh, GasSettings settings, GasBoundary boundary,
+              graph::FieldStore* store = nullptr);
     // The gradient operators refer to the solver's own face geometry: construct in place, never move.
     GasSolver(const GasSolver&) = delete;
     GasSolver& operator=(const GasSolver&) = delete;
@@ -77,6 +80,7 @@ public:
     // scale truncation error, which the gas's viscous operator damps, a parcel integrates as a force. On the
     // stretched prisms of tests/stability/test_bad_cell_shapes.cpp it broke the parcels' energy budget.
     const VectorField& pressureGradient() const { return pressureGradientValues_; }
+    // The solver's own structures (geometry, matrices, gradients, turbulence); its fields are the store's.
     std::size_t memoryBytes() const;
     GradientOrder gradientOrder() const { return gradientOrder_; }
 
@@ -87,6 +91,8 @@ public:
     void loadCheckpoint(std::istream& in);
 
 private:
+    std::unique_ptr<graph::FieldStore> ownStore_;   // declared first: the fields below live in the store
+    graph::FieldStore& store_;
     struct TimeWeights { double current = 1.0, old = 1.0, oldOld = 0.0; };
     TimeWeights timeWeights() const;
     void updateFaceVoidage();
@@ -125,7 +131,8 @@ private:
     ScalarField pressureCoefficient_;        // eps (Model A) or 1 (Model B)
     // pressureGradientValues_: the least-squares gradient of p_rgh (face corrections, skewness, boundary
     // pressure, parcels); pressureForceGradient_: the Gauss gradient, the gas's pressure force.
-    VectorField velocityGradients_[3], pressureGradientValues_, pressureForceGradient_;
+    VectorField velocityGradients_[3], pressureForceGradient_;
+    VectorField& pressureGradientValues_;   // the store's gas.pressure_gradient
     HessianField velocityHessians_[3], pressureHessian_;
     // ∇u^n and ∇u^{n-1} (BDF2) per component: allocated only when FaceDeltas holds skewness vectors.
     VectorField oldVelocityGradients_[3], oldOldVelocityGradients_[3];

@@ -32,6 +32,15 @@ StepGraph StepGraph::build(const Scene& scene, const CaseParams& params, Simulat
             }
         }
     }
+    {
+        // Optional reads are resolved against every task of the step, inner and outer, before the graphs split.
+        std::vector<Task> all;
+        for (Task& t : demTasks) all.push_back(std::move(t));
+        for (Task& t : outerTasks) all.push_back(std::move(t));
+        resolveOptionalReads(all, inputs);
+        const std::size_t nDem = demTasks.size();
+        for (std::size_t k = 0; k < all.size(); ++k) (k < nDem ? demTasks[k] : outerTasks[k - nDem]) = std::move(all[k]);
+    }
     if (!demTasks.empty()) {
         // The composite node sees the inner graph's external fields: what it reads from outside and what
         // it writes. Inner reads of fields produced outside must be previous-step reads (the DEM branch
@@ -46,7 +55,7 @@ StepGraph StepGraph::build(const Scene& scene, const CaseParams& params, Simulat
         std::vector<std::string> innerInputs(inputs);
         innerInputs.insert(innerInputs.end(), externalReads.begin(), externalReads.end());
         innerInputs.insert(innerInputs.end(), externalPrevious.begin(), externalPrevious.end());
-        result.dem_ = std::make_unique<TaskGraph>(TaskGraph::build(std::move(demTasks), innerInputs));
+        result.dem_ = std::make_unique<TaskGraph>(TaskGraph::build(std::move(demTasks), innerInputs, &state.fields));
         Task composite;
         composite.name = "dem.substeps";
         composite.reads.assign(externalReads.begin(), externalReads.end());
@@ -65,7 +74,7 @@ StepGraph StepGraph::build(const Scene& scene, const CaseParams& params, Simulat
         outerTasks.insert(outerTasks.begin(), std::move(composite));
         result.outerPhases_.insert(result.outerPhases_.begin(), Phase::DemSubstep);
     }
-    result.outer_ = TaskGraph::build(std::move(outerTasks), inputs);
+    result.outer_ = TaskGraph::build(std::move(outerTasks), inputs, &state.fields);
     return result;
 }
 

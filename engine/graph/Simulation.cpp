@@ -4,6 +4,8 @@
 #include <stdexcept>
 #include <string>
 
+#include <fmt/format.h>
+
 #include "mesh/InputError.hpp"
 
 namespace cgdem::graph {
@@ -54,7 +56,15 @@ Simulation::Simulation(const CaseParams& params, std::shared_ptr<const mesh::Mes
     state_.params = &params_;
     state_.mesh = std::move(mesh);
     state_.memory.push_back({"mesh", [m = state_.mesh] { return m ? m->memoryBytes() : std::size_t(0); }});
+    state_.memory.push_back({"fields", [fields = &state_.fields] { return fields->totalBytes(); }});
+    // The store's carried fields first: the subsystems' own sections check their state against them.
+    FieldStore* fields = &state_.fields;
+    state_.checkpointSections.push_back({"fields", [fields](std::ostream& out) { fields->saveCheckpoint(out); },
+                                         [fields](std::istream& in) { fields->loadCheckpoint(in); }});
     graph_ = StepGraph::build(scene_, params_, state_);
+    // Output views of the declared parcel fields, after any an effect listed by hand.
+    for (FieldStore::OutputView& view : state_.fields.outputViews(Location::Parcel))
+        state_.parcelFields.push_back({view.name, view.components, std::move(view.real), std::move(view.integer)});
     stepping_ = chooseTimeStepping(params_, state_.demDt);
     graph_.setDemSubsteps(std::max(1, stepping_.demSubsteps));
 }

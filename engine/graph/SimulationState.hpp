@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "engine/graph/CaseParams.hpp"
+#include "engine/graph/FieldStore.hpp"
 #include "mesh/Mesh.hpp"
 
 namespace cgdem::graph {
@@ -25,6 +26,10 @@ struct SimulationState {
     std::shared_ptr<const mesh::Mesh> mesh;
     double time = 0.0;      // simulated time [s]
     long step = 0;          // completed coupling steps
+
+    // Every cell, face, parcel and global quantity the scene's effects declare (engine/graph/FieldStore.hpp):
+    // output, checkpoints and memory reporting iterate over it.
+    FieldStore fields;
 
     // Set by the DEM effects when they are built: the DEM time step they need [s]. The simulation derives
     // the number of sub-steps per coupling step from it.

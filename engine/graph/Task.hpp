@@ -9,6 +9,11 @@
 //   writes        — exactly one task writes a field. A task may read and write the same field (in place).
 // A field read with no writer is an error unless it is an external input of the graph (TaskGraph::build's
 // `inputs`: state that exists before the graph runs, such as the mesh or the initial parcels).
+//   optionalReads, optionalReadsPrevious — satisfied only if an enabled effect writes the field: the builder
+//                   turns each into a read (or previous read) or records it in absentReads, which `cgdem
+//                   graph` and `cgdem check` show, so a reader needs no copy of the producer's on/off condition.
+// Names that are fields of the run's FieldStore (engine/graph/FieldStore.hpp) are also what the task may touch
+// through their handles; the other names are stages that only order tasks.
 #include <functional>
 #include <string>
 #include <vector>
@@ -30,6 +35,14 @@ struct Task {
     std::vector<std::string> readsPrevious;
     std::vector<std::string> writes;
     std::function<void(const StepContext&)> body;
+    std::vector<std::string> optionalReads;
+    std::vector<std::string> optionalReadsPrevious;
+    std::vector<std::string> absentReads;      // optional reads no task produces (set by the builder)
+    std::vector<std::string> satisfiedReads;   // optional reads some task produces (set by the builder)
 };
+
+// Turns each task's optional reads into reads where a task of `tasks` writes the field or it is in `inputs`,
+// and records the others in absentReads.
+void resolveOptionalReads(std::vector<Task>& tasks, const std::vector<std::string>& inputs);
 
 } // namespace cgdem::graph

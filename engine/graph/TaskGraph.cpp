@@ -24,13 +24,20 @@ struct TaskGraph::Flow {
     std::mutex errorMutex;
     std::exception_ptr error;
 
+    std::vector<TaskAccess> access;   // by task, when built with a store
+    FieldStore* store = nullptr;      // set in a checking run: the store told which task runs
+
     // Runs one task (unless an earlier one failed), records the first exception and the wall time.
     void execute(const Task& task, int t) {
         if (failed.load(std::memory_order_relaxed)) return;
         const auto begin = std::chrono::steady_clock::now();
+        const TaskAccess* outer = store ? store->running() : nullptr;   // an inner graph runs inside a node
         try {
+            if (store) store->setRunning(&access[t]);
             if (task.body) task.body(*context);
+            if (store) store->setRunning(outer);
         } catch (...) {
+            if (store) store->setRunning(outer);
             std::lock_guard lock(errorMutex);
             if (!error) error = std::current_exception();
             failed = true;
@@ -45,7 +52,28 @@ TaskGraph::TaskGraph(TaskGraph&&) noexcept = default;
 TaskGraph& TaskGraph::operator=(TaskGraph&&) noexcept = default;
 TaskGraph::~TaskGraph() = default;
 
-TaskGraph TaskGraph::build(std::vector<Task> tasks, const std::vector<std::string>& inputs) {
+void resolveOptionalReads(std::vector<Task>& tasks, const std::vector<std::string>& inputs) {
+    std::set<std::string> produced(inputs.begin(), inputs.end());
+    for (const Task& task : tasks) produced.insert(task.writes.begin(), task.writes.end());
+    for (Task& task : tasks) {
+        auto resolve = [&](std::vector<std::string>& optional, std::vector<std::string>& into) {
+            for (const std::string& field : optional) {
+                if (produced.count(field)) {
+                    into.push_back(field);
+                    task.satisfiedReads.push_back(field);
+                } else {
+                    task.absentReads.push_back(field);
+                }
+            }
+            optional.clear();
+        };
+        resolve(task.optionalReads, task.reads);
+        resolve(task.optionalReadsPrevious, task.readsPrevious);
+    }
+}
+
+TaskGraph TaskGraph::build(std::vector<Task> tasks, const std::vector<std::string>& inputs, FieldStore* store) {
+    resolveOptionalReads(tasks, inputs);
     TaskGraph result;
     const int n = static_cast<int>(tasks.size());
     std::map<std::string, int> writerOf;
@@ -99,6 +127,20 @@ TaskGraph TaskGraph::build(std::vector<Task> tasks, const std::vector<std::strin
     }
 
     Flow& flow = *result.flow_;
+    if (store) {
+        for (const Task& task : tasks) {
+            TaskAccess access{task.name, std::vector<std::uint8_t>(static_cast<std::size_t>(store->size()), TaskAccess::None)};
+            auto mark = [&](const std::vector<std::string>& names, std::uint8_t mode) {
+                for (const std::string& name : names)
+                    if (const auto id = store->find(name)) access.modes[*id] |= mode;
+            };
+            mark(task.reads, TaskAccess::Read);
+            mark(task.readsPrevious, TaskAccess::ReadPrevious);
+            mark(task.writes, TaskAccess::Write);
+            flow.access.push_back(std::move(access));
+        }
+        if (store->checking()) flow.store = store;
+    }
     flow.seconds.assign(n, 0.0);
     flow.runs.assign(n, 0);
     result.tasks_ = std::move(tasks);
@@ -120,7 +162,7 @@ void TaskGraph::run(const StepContext& context) {
     flow.context = &context;
     flow.failed = false;
     flow.error = nullptr;
-    if (sequential_) {
+    if (sequential_ || flow.store) {   // a checking run: one task at a time, so the running task is known
         for (int t : order_) flow.execute(tasks_[t], t);
     } else {
         flow.start.try_put(tbb::flow::continue_msg());
@@ -128,6 +170,8 @@ void TaskGraph::run(const StepContext& context) {
     }
     if (flow.error) std::rethrow_exception(flow.error);
 }
+
+const std::vector<TaskAccess>& TaskGraph::access() const { return flow_->access; }
 
 std::vector<double> TaskGraph::taskSeconds() const { return flow_->seconds; }
 std::vector<long> TaskGraph::taskRuns() const { return flow_->runs; }
@@ -147,6 +191,8 @@ std::string TaskGraph::describe() const {
         list("reads", task.reads);
         list("reads previous", task.readsPrevious);
         list("writes", task.writes);
+        list("optional reads, satisfied", task.satisfiedReads);
+        list("optional reads, absent (no enabled effect writes them)", task.absentReads);
     }
     out << "edges (" << edges_.size() << "):\n";
     for (const Edge& e : edges_) out << "  " << tasks_[e.from].name << " -> " << tasks_[e.to].name << "  [" << e.field << "]\n";

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/graph/FieldStore.hpp"
 #include "engine/graph/Task.hpp"
 
 namespace cgdem::graph {
@@ -19,7 +20,10 @@ class TaskGraph {
 public:
     // Throws std::invalid_argument naming the field and tasks when a read has no producer (and is not an
     // input), a field has two writers, or the edges form a cycle.
-    static TaskGraph build(std::vector<Task> tasks, const std::vector<std::string>& inputs = {});
+    // Names that are fields of `store` give each task its access (TaskAccess): in a checking run
+    // (FieldStore::checking) the graph runs sequentially and a handle refuses what its task did not declare.
+    static TaskGraph build(std::vector<Task> tasks, const std::vector<std::string>& inputs = {},
+                           FieldStore* store = nullptr);
 
     TaskGraph(TaskGraph&&) noexcept;
     TaskGraph& operator=(TaskGraph&&) noexcept;
@@ -39,6 +43,8 @@ public:
     // Accumulated wall time of each task [s], in task order, and how often each ran.
     std::vector<double> taskSeconds() const;
     std::vector<long> taskRuns() const;
+    // What each task may touch in the store the graph was built with (empty without one), in task order.
+    const std::vector<TaskAccess>& access() const;
     std::string describe() const;   // nodes and edges as text
     std::string dot() const;        // Graphviz
 

@@ -20,6 +20,7 @@
 #include "io/CaseMesh.hpp"
 #include "io/CaseRun.hpp"
 #include "io/Config.hpp"
+#include "io/FieldReport.hpp"
 #include "io/Probes.hpp"
 #include "io/RunResults.hpp"
 #include "io/MeshReport.hpp"
@@ -77,6 +78,18 @@ void printCheck(const CaseParams& params, const graph::Simulation& simulation) {
         std::cout << fmt::format("  {:<26} {:<12} {}\n", e->name, graph::phaseName(e->phase), e->summary);
     std::cout << fmt::format("graph: {} nodes{}\n", simulation.graph().outer().tasks().size(),
                              simulation.graph().dem() ? fmt::format(" (+{} in the DEM sub-step graph)", simulation.graph().dem()->tasks().size()) : "");
+    // What a task takes from another effect if the scene has it: shown either way, so nothing is lost silently.
+    auto optional = [](const graph::TaskGraph& g) {
+        for (const auto& task : g.tasks()) {
+            for (const auto& f : task.satisfiedReads) std::cout << fmt::format("  optional read {} of {}: satisfied\n", f, task.name);
+            for (const auto& f : task.absentReads)
+                std::cout << fmt::format("  optional read {} of {}: absent (no enabled effect writes it)\n", f, task.name);
+        }
+    };
+    optional(simulation.graph().outer());
+    if (simulation.graph().dem()) optional(*simulation.graph().dem());
+    std::cout << fmt::format("fields: {} declared, {} B stored (cgdem graph --fields lists them)\n", simulation.state().fields.size(),
+                             simulation.state().fields.totalBytes());
 }
 
 } // namespace
@@ -114,6 +127,8 @@ int main(int argc, char** argv) {
     graphCmd->add_option("case", casePath, "case folder or .toml")->required();
     graphCmd->add_option("--set", overrides, "override a config key");
     graphCmd->add_flag("--dot", dot, "Graphviz output");
+    bool listFields = false;
+    graphCmd->add_flag("--fields", listFields, "list the scene's fields (owner, where, type, bytes, flags) and the other structures' memory");
 
     io::MeshReportOptions meshOptions;
     auto* meshCmd = app.add_subcommand("mesh", "mesh statistics and quality; writes mesh.vtu (mesh_size_H.vtu with --size H)");
@@ -169,6 +184,7 @@ int main(int argc, char** argv) {
             const CaseParams params = io::loadConfig(casePath, overrides);
             graph::Simulation simulation(params, io::loadCaseMesh(params));
             if (*check) printCheck(params, simulation);
+            else if (listFields) std::cout << io::describeFields(simulation.state());
             else std::cout << (dot ? simulation.graph().dot() : simulation.graph().describe());
         } else if (*studyCmd) {
             io::loadConfig(casePath, overrides);   // refuse a bad case once, not once per variant

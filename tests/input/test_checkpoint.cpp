@@ -160,7 +160,7 @@ TEST_F(CheckpointInput, OtherConfig) {
 
 TEST_F(CheckpointInput, OtherScene) {
     // A gas phase adds the gas sections: the file holds the sections of a pure-DEM run.
-    expectRefusedAs("other_scene", good_, {"holds sections [mesh, config, time_loop, dem", "this case's scene needs ["},
+    expectRefusedAs("other_scene", good_, {"holds sections [mesh, config, time_loop, fields, dem", "this case's scene needs ["},
                     "--set gas.density=1.2");
 }
 

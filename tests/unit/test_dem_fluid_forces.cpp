@@ -48,7 +48,7 @@ TEST(DemFluidForces, StiffImplicitDragRelaxesMonotonicallyToTheTerminalSlip) {
     EXPECT_LT((system.parcels.velocity[0] - terminal).norm(), 1e-12 * terminal.norm());
     // Booked impulse (uncharged + the zero prediction) = m Δv − m g T.
     const Vec3 expected = m * system.parcels.velocity[0] - m * g * (20 * dt);
-    EXPECT_LT((system.fluid.unchargedImpulse[0] - expected).norm(), 1e-12 * expected.norm());
+    EXPECT_LT((system.fluid.unchargedImpulse()[0] - expected).norm(), 1e-12 * expected.norm());
     // The averaged non-fluid force is gravity (no contacts).
     EXPECT_LT((system.averageNonFluidForce(0) - m * g).norm(), 1e-12 * m * g.norm());
 }
@@ -65,5 +65,5 @@ TEST(DemFluidForces, HeldDragKeepsBothHalfKicks) {
     // x = ½ a T² exactly for a constant force under velocity Verlet.
     EXPECT_NEAR(system.parcels.position[0].x(), 0.5 * 2.0 * std::pow(100 * dt, 2), 1e-12);
     // Booked: the held drag over T, minus the prediction (the same held drag) = 0.
-    EXPECT_LT(system.fluid.unchargedImpulse[0].norm(), 1e-15);
+    EXPECT_LT(system.fluid.unchargedImpulse()[0].norm(), 1e-15);
 }
