@@ -905,6 +905,17 @@ CaseParams loadConfig(const std::filesystem::path& caseOrToml, const std::vector
     auto probes = takeArray(resolved, "output.probe");
     auto drops = takeArray(resolved, "output.pressure_drop");
     params.output = readOutput(resolved.tables.at("output"), probes, drops, params.time);
+    // Sections of effects' own keys: validated by the walk like every other, kept as values for the effect.
+    for (const SectionSchema& section : config::SectionRegistry::instance().sections()) {
+        if (section.kind != SectionKind::Table)
+            throw std::logic_error("config section [" + section.path + "] of an effect: only plain tables are supported");
+        if (!root.contains(section.path)) continue;
+        auto& values = params.effectSections[section.path];
+        Section& read = resolved.tables.at(section.path);
+        for (const KeySchema& key : section.keys)
+            if (auto value = read.takeOptional<ConfigValue>(key.name)) values[key.name] = *value;
+        read.expectAllTaken();
+    }
     return params;
 }
 
@@ -934,6 +945,8 @@ std::string resolvedToml(const CaseParams& params) {
                            {{"voidage_min", band.voidageMin}, {"voidage_max", band.voidageMax}, {"a", band.a}, {"b", band.b},
                             {"c", band.c}});
     }
+    for (const auto& [path, values] : params.effectSections)
+        writeTable(out, "[" + path + "]", path, Values(values.begin(), values.end()));
     writeTable(out, "[time]", "time", timeValues(params.time));
     writeTable(out, "[output]", "output", outputValues(params.output));
     for (const auto& probe : params.output.probes)

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <limits>
 #include <regex>
+#include <stdexcept>
 
 namespace cgdem::io {
 namespace {
@@ -33,23 +34,8 @@ Validator oneOf(std::vector<std::string> choices) {
     return validator;
 }
 
-KeySchema key(std::string name, ValueType type, std::optional<ConfigValue> defaultValue, Validator validator,
-              std::string unit, std::string help, std::optional<Condition> appliesWhen = std::nullopt) {
-    KeySchema schema;
-    schema.name = std::move(name);
-    schema.type = type;
-    schema.defaultValue = std::move(defaultValue);
-    schema.validator = std::move(validator);
-    schema.unit = std::move(unit);
-    schema.help = std::move(help);
-    schema.appliesWhen = std::move(appliesWhen);
-    return schema;
-}
-KeySchema required(KeySchema schema) {
-    schema.required = true;
-    schema.defaultValue.reset();
-    return schema;
-}
+using config::key;
+using config::required;
 
 Condition when(std::string keyName, std::vector<std::string> values) { return {std::move(keyName), std::move(values)}; }
 
@@ -77,12 +63,7 @@ std::optional<std::string> checkNonEmpty(const std::string& text) {
     return std::nullopt;
 }
 
-Validator textCheck(std::function<std::optional<std::string>(const std::string&)> check, std::string rule) {
-    Validator validator;
-    validator.text = std::move(check);
-    validator.textRule = std::move(rule);
-    return validator;
-}
+using config::textCheck;
 
 using VT = ValueType;
 using Vec3 = std::array<double, 3>;
@@ -347,7 +328,16 @@ std::string formatNumber(double value) { return fmt::format("{}", value); }
 } // namespace
 
 const std::vector<SectionSchema>& configSchema() {
-    static const std::vector<SectionSchema> schema = buildSchema();
+    static const std::vector<SectionSchema> schema = [] {
+        std::vector<SectionSchema> sections = buildSchema();
+        // The sections effects declare for their own keys (engine/graph/ConfigKeys.hpp), after the built-in ones.
+        for (const SectionSchema& section : config::SectionRegistry::instance().sections()) {
+            if (std::any_of(sections.begin(), sections.end(), [&](const SectionSchema& s) { return s.path == section.path; }))
+                throw std::logic_error("config section [" + section.path + "] of an effect is also a built-in section");
+            sections.push_back(section);
+        }
+        return sections;
+    }();
     return schema;
 }
 

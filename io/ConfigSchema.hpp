@@ -10,67 +10,20 @@
 #include <variant>
 #include <vector>
 
+#include "engine/graph/ConfigKeys.hpp"
+
 namespace cgdem::io {
 
-enum class ValueType {
-    Float,        // TOML float or integer, finite
-    Integer,
-    Boolean,
-    String,
-    Vector3,      // array of exactly three numbers
-    Cubic,        // array of exactly four numbers (polynomial coefficients, constant term first)
-    FloatOrAuto,  // a positive float or the string "auto"
-};
-
-// A key's value after type checking. "auto" of FloatOrAuto is the string alternative.
-using ConfigValue = std::variant<double, long long, bool, std::string, std::array<double, 3>, std::array<double, 4>>;
-
-struct Bound {
-    double value;
-    bool inclusive;
-};
-
-// The key's value must satisfy every part that is set.
-struct Validator {
-    std::optional<Bound> lower;
-    std::optional<Bound> upper;
-    std::vector<std::string> choices;                               // model names, for strings
-    std::function<std::optional<std::string>(const std::string&)> text;  // custom string check: error or none
-    std::string textRule;                                           // what `text` accepts, for the help
-};
-
-// A key (or a sub-section) that only makes sense when another key of the same section has one of
-// `values`, e.g. cluster_size only with smoothing = "cell_clusters". Given otherwise, it is an error.
-struct Condition {
-    std::string key;
-    std::vector<std::string> values;
-};
-
-struct KeySchema {
-    std::string name;
-    ValueType type = ValueType::Float;
-    std::optional<ConfigValue> defaultValue;  // none and !required: optional, absent stays absent
-    bool required = false;                    // (when its condition holds)
-    Validator validator;
-    std::string unit;                         // SI unit, "-" for dimensionless, "" for names/flags
-    std::string help;
-    std::optional<Condition> appliesWhen;
-};
-
-enum class SectionKind {
-    Table,        // [gas]
-    NamedTables,  // [boundary.<name>]: any number of tables with user-chosen names
-    TableArray,   // [[output.probe]]
-};
-
-struct SectionSchema {
-    std::string path;      // dotted: "gas", "boundary", "output.probe"
-    SectionKind kind = SectionKind::Table;
-    bool required = false;
-    std::string help;
-    std::vector<KeySchema> keys;
-    std::optional<Condition> appliesWhen;  // on a key of the parent section
-};
+// The schema's types live in the engine (engine/graph/ConfigKeys.hpp), so that an effect can declare the
+// section of its own keys next to its code; configSchema() lists them after the built-in sections.
+using config::Bound;
+using config::Condition;
+using config::ConfigValue;
+using config::KeySchema;
+using config::SectionKind;
+using config::SectionSchema;
+using config::Validator;
+using config::ValueType;
 
 // All sections, parents before their children.
 const std::vector<SectionSchema>& configSchema();

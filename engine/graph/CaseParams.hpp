@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "engine/graph/ConfigKeys.hpp"
+
 namespace cgdem {
 
 using Vector3 = std::array<double, 3>;
@@ -205,6 +207,9 @@ struct CaseParams {
     TimeParams time;
     OutputParams output;
     Vector3 gravity{0.0, 0.0, -9.81};       // [m/s2]
+    // The sections effects declare for their own keys (CGDEM_REGISTER_CONFIG_SECTION) that the case gives,
+    // by path, with every key's validated value (defaults filled in). Absent section: not in the map.
+    std::map<std::string, std::map<std::string, config::ConfigValue>> effectSections;
 
     friend bool operator==(const CaseParams&, const CaseParams&) = default;
 };

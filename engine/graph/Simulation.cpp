@@ -45,6 +45,14 @@ void requireEffectsFor(const CaseParams& params, const Scene& scene) {
         throw std::invalid_argument(params.configFile.filename().string() + ": [particles] is set but this build registers no DEM effect to simulate it");
     if (params.gas && !any("gas."))
         throw std::invalid_argument(params.configFile.filename().string() + ": [gas] is set but this build registers no gas effect to simulate it");
+    // A section of an effect's own keys (CGDEM_REGISTER_CONFIG_SECTION) means the case asks for that effect.
+    for (const auto& [path, values] : params.effectSections) {
+        const std::string& effect = config::SectionRegistry::instance().effectOf(path);
+        if (!effect.empty() && !scene.has(effect))
+            throw std::invalid_argument(fmt::format("{}: [{}] is set but its effect {} is not part of this scene (it needs "
+                                                    "what the section's help says, e.g. [particles])",
+                                                    params.configFile.filename().string(), path, effect));
+    }
     if (params.gas && params.particles && !any("coupling."))
         throw std::invalid_argument(params.configFile.filename().string() + ": [gas] and [particles] are set but this build registers no coupling effect between them");
 }
