@@ -77,6 +77,7 @@ struct OutputCounters {
 } // namespace
 
 RunResult runCase(const CaseParams& caseParams, const RunOptions& options) {
+    startResidentBytes();   // the memory report's baseline, if main did not take it
     const auto wallStart = std::chrono::steady_clock::now();
     CaseParams params = caseParams;
     if (options.endTime) params.time.end = *options.endTime;

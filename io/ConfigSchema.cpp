@@ -331,7 +331,10 @@ const std::vector<SectionSchema>& configSchema() {
     static const std::vector<SectionSchema> schema = [] {
         std::vector<SectionSchema> sections = buildSchema();
         // The sections effects declare for their own keys (engine/graph/ConfigKeys.hpp), after the built-in ones.
-        for (const SectionSchema& section : config::SectionRegistry::instance().sections()) {
+        // Sorted by path: static initialisation runs the registrations in an order the link decides.
+        std::vector<SectionSchema> own = config::SectionRegistry::instance().sections();
+        std::sort(own.begin(), own.end(), [](const SectionSchema& a, const SectionSchema& b) { return a.path < b.path; });
+        for (const SectionSchema& section : own) {
             if (std::any_of(sections.begin(), sections.end(), [&](const SectionSchema& s) { return s.path == section.path; }))
                 throw std::logic_error("config section [" + section.path + "] of an effect is also a built-in section");
             sections.push_back(section);

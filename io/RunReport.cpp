@@ -1,6 +1,9 @@
 #include "io/RunReport.hpp"
 
 #include <sys/resource.h>
+#include <unistd.h>
+
+#include <cstdio>
 
 #include <algorithm>
 #include <map>
@@ -15,6 +18,18 @@ std::size_t peakResidentBytes() {
     rusage usage{};
     getrusage(RUSAGE_SELF, &usage);
     return static_cast<std::size_t>(usage.ru_maxrss) * 1024;   // Linux reports kilobytes
+}
+
+std::size_t startResidentBytes() {
+    static const std::size_t start = [] {
+        long pages = 0, resident = 0;
+        if (std::FILE* statm = std::fopen("/proc/self/statm", "r")) {
+            if (std::fscanf(statm, "%ld %ld", &pages, &resident) != 2) resident = 0;
+            std::fclose(statm);
+        }
+        return static_cast<std::size_t>(resident) * static_cast<std::size_t>(sysconf(_SC_PAGESIZE));
+    }();
+    return start;
 }
 
 RunReport makeRunReport(const graph::Simulation& simulation, const CaseParams& params, int threads, double wallSeconds) {
@@ -32,6 +47,8 @@ RunReport makeRunReport(const graph::Simulation& simulation, const CaseParams& p
     const auto& state = simulation.state();
     for (const auto& m : state.memory) r.memoryBytes.emplace_back(m.name, m.bytes());
     r.peakResidentBytes = peakResidentBytes();
+    r.startResidentBytes = startResidentBytes();
+    for (const auto& [name, bytes] : r.memoryBytes) r.accountedBytes += bytes;
     if (auto it = state.summaryCounts.find("parcels"); it != state.summaryCounts.end()) r.parcels = static_cast<double>(it->second());
     if (wallSeconds > 0.0) {
         r.parcelStepsPerSecond = r.parcels * static_cast<double>(simulation.demSteps()) / wallSeconds;
@@ -53,7 +70,9 @@ std::string formatProfileTable(const RunReport& r) {
     if (r.cellStepsPerSecond > 0) out += fmt::format("  cell-steps per second {:.4g}\n", r.cellStepsPerSecond);
     out += "  memory:";
     for (const auto& [name, bytes] : r.memoryBytes) out += fmt::format(" {} {:.1f} MB;", name, bytes / 1e6);
-    out += fmt::format(" peak resident {:.1f} MB\n", r.peakResidentBytes / 1e6);
+    out += fmt::format(" peak resident {:.1f} MB ({:.1f} MB above the start; the fields and structures above {:.1f} MB)\n",
+                       r.peakResidentBytes / 1e6, (r.peakResidentBytes - std::min(r.peakResidentBytes, r.startResidentBytes)) / 1e6,
+                       r.accountedBytes / 1e6);
     return out;
 }
 
@@ -82,6 +101,8 @@ SummaryJson makeSummary(const RunReport& r, const graph::Simulation& simulation,
     for (const auto& [phase, seconds] : r.phaseSeconds) s.set({"phase_time_s", phase}, seconds);
     for (const auto& [name, bytes] : r.memoryBytes) s.set({"memory_bytes", name}, bytes);
     s.set("memory_bytes.peak_resident", r.peakResidentBytes);
+    s.set("memory_bytes.start_resident", r.startResidentBytes);
+    s.set("memory_bytes.accounted", r.accountedBytes);
     if (r.parcelStepsPerSecond > 0) s.set("throughput.parcel_steps_per_s", r.parcelStepsPerSecond);
     if (r.cellStepsPerSecond > 0) s.set("throughput.cell_steps_per_s", r.cellStepsPerSecond);
     s.set("effects", nlohmann::json::array());

@@ -18,6 +18,8 @@ struct RunReport {
     std::vector<std::pair<std::string, double>> phaseSeconds;
     std::vector<std::pair<std::string, std::size_t>> memoryBytes;
     std::size_t peakResidentBytes = 0;
+    std::size_t startResidentBytes = 0;   // the process's resident size before the case was built
+    std::size_t accountedBytes = 0;       // the sum of memoryBytes: the fields and the named structures
     double parcels = 0.0;
     double parcelStepsPerSecond = 0.0;
     double cellStepsPerSecond = 0.0;
@@ -31,5 +33,7 @@ void writeSummary(const RunReport& report, const graph::Simulation& simulation, 
                   const std::filesystem::path& path);
 // Peak resident set size of this process (Linux getrusage), bytes.
 std::size_t peakResidentBytes();
+// The resident size at this function's first call (main and runCase call it before anything is built), bytes.
+std::size_t startResidentBytes();
 
 } // namespace cgdem::io

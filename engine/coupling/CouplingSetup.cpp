@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <istream>
 #include <ostream>
 #include <stdexcept>
@@ -21,8 +22,13 @@ CouplingSystem& couplingSystemOf(const CaseParams& params, graph::SimulationStat
     dem.fluid.enable();
 
     if (const mesh::CellClusters* clusters = coupling.clusters()) {
-        auto ids = std::make_shared<std::vector<std::int64_t>>(clusters->clusterOfCell.begin(), clusters->clusterOfCell.end());
-        state.cellFields.push_back({"cluster_id", 1, {}, [ids] { return std::span<const std::int64_t>(*ids); }});
+        graph::FieldSpec spec;
+        spec.name = "coupling.cluster_id";
+        spec.owner = "coupling";
+        spec.location = graph::Location::Cell;
+        spec.outputName = "cluster_id";   // the smoothing's cell clusters, fixed for the run
+        auto ids = state.fields.declare<std::int64_t>(spec, clusters->clusterOfCell.size(), 0);
+        std::copy(clusters->clusterOfCell.begin(), clusters->clusterOfCell.end(), ids.values().begin());
     }
     state.summaryCounts["health.clamped_voidage_cells"] = [&coupling] { return coupling.clampedCellsTotal(); };
     state.summaryCounts["coupling.clamped_cells_last_step"] = [&coupling] { return coupling.clampedCells(); };

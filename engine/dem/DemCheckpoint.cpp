@@ -13,7 +13,7 @@ namespace ck = graph::checkpoint;
 
 namespace {
 // Bumped whenever the layout below changes; io/Checkpoint's file version covers only the framing.
-constexpr std::uint32_t kDemSectionLayout = 4;   // 4: parcel columns in the field section
+constexpr std::uint32_t kDemSectionLayout = 5;   // 5: parcel and pair columns in the field section
 
 // A column that is either unused (empty) or one entry per parcel / pair.
 template <class T>
@@ -36,18 +36,22 @@ void NeighbourList::saveCheckpoint(std::ostream& out) const {
     column::write(out, referencePosition_);
 }
 
-void NeighbourList::loadCheckpoint(std::istream& in, std::size_t parcelCount) {
+void NeighbourList::loadCheckpoint(std::istream& in, std::size_t parcelCount, std::size_t builtCount) {
+    // A list invalidated by a removal since its build (parcels leaving in the step the checkpoint ends) still
+    // holds the indices of `builtCount` parcels: the next rebuild reads them only to carry the contact history
+    // by the ids of that build.
     valid_ = ck::read<std::uint8_t>(in) != 0;
     builds = static_cast<long>(ck::read<std::int64_t>(in));
     skin = ck::read<double>(in);
     column::read(in, first);
     column::readSized(in, second, first.size(), "neighbours.second");
-    readOptional(in, firstOffsets, parcelCount + 1, "neighbours.first_offsets");
-    readOptional(in, secondOffsets, parcelCount + 1, "neighbours.second_offsets");
+    readOptional(in, firstOffsets, builtCount + 1, "neighbours.first_offsets");
+    readOptional(in, secondOffsets, builtCount + 1, "neighbours.second_offsets");
     column::readSized(in, secondPairs, first.size(), "neighbours.second_pairs");
     column::read(in, referencePosition_);
-    for (const std::uint32_t i : first) if (i >= parcelCount) throw std::runtime_error("neighbour list names a parcel beyond the count");
-    for (const std::uint32_t j : second) if (j >= parcelCount) throw std::runtime_error("neighbour list names a parcel beyond the count");
+    for (const std::uint32_t i : first) if (i >= builtCount) throw std::runtime_error("neighbour list names a parcel beyond the count");
+    for (const std::uint32_t j : second) if (j >= builtCount) throw std::runtime_error("neighbour list names a parcel beyond the count");
+    if (valid_ && builtCount != parcelCount) throw std::runtime_error("a valid neighbour list of another parcel count");
     for (const std::uint32_t p : secondPairs) if (p >= first.size()) throw std::runtime_error("neighbour list names a pair beyond the count");
     if (valid_ && (firstOffsets.size() != parcelCount + 1 || referencePosition_.size() != parcelCount))
         throw std::runtime_error("a valid neighbour list of another parcel count");
@@ -68,16 +72,7 @@ void DemSystem::saveCheckpoint(std::ostream& out) const {
     ck::write(out, pairOverlapRelative_);
     ck::write(out, wallOverlapRelative_);
     column::write(out, oldIds_);
-    neighbours.saveCheckpoint(out);
-    column::write(out, pairs.tangentialSpring);
-    column::write(out, pairs.rollingSpring);
-    column::write(out, pairs.force);
-    column::write(out, pairs.torqueFirst);
-    column::write(out, pairs.torqueSecond);
-    column::write(out, pairs.normal);
-    column::write(out, pairs.normalForce);
-    column::write(out, pairs.normalStiffness);
-    column::write(out, pairs.rollingTorque);
+    neighbours.saveCheckpoint(out);   // the pair columns are contact-pair fields of the store's section
 }
 
 void DemSystem::loadCheckpoint(std::istream& in) {
@@ -100,15 +95,15 @@ void DemSystem::loadCheckpoint(std::istream& in) {
     pairOverlapRelative_ = ck::read<double>(in);
     wallOverlapRelative_ = ck::read<double>(in);
     column::read(in, oldIds_);
-    neighbours.loadCheckpoint(in, n);
-    // Each pair column holds one entry per pair if this scene uses it and none otherwise, as resizePairs
-    // makes them: the pair pass and the next rebuild's history transfer index them by pair unchecked, so
-    // a column of another length (a checkpoint edited, or one of a scene with other features) is refused.
+    // oldIds_ holds the ids of the last build (empty before the first).
+    neighbours.loadCheckpoint(in, n, oldIds_.empty() ? n : oldIds_.size());
+    // Each pair column (restored by the field section) holds one entry per pair if this scene uses it and
+    // none otherwise, as resizePairs makes them: the pair pass and the next rebuild's history transfer index
+    // them by pair unchecked, so a column of another length (a checkpoint edited) is refused.
     const std::size_t nPairs = neighbours.pairCount();
     const bool rotation = parcels.rotation, rolling = rolling_ != nullptr;
     const bool rollingHistory = rolling && rolling_->needsHistory();
-    auto pairColumn = [&](auto& values, bool used, const char* what) {
-        column::read(in, values);
+    auto pairColumn = [&](const auto& values, bool used, const char* what) {
         const std::size_t expected = used ? nPairs : 0;
         if (values.size() != expected)
             throw std::runtime_error(fmt::format("DEM column '{}' holds {} entries, expected {} ({} pairs; rotation {}, rolling "
@@ -142,9 +137,15 @@ void WallContacts::saveCheckpoint(std::ostream& out) const {
 }
 
 void WallContacts::loadCheckpoint(std::istream& in) {
-    const std::size_t n = dem_->wallParcels.size();   // slots and candidates are per near-wall parcel
     candidateBuild_ = static_cast<long>(ck::read<std::int64_t>(in));
-    column::readSized(in, nearIds_, n, "walls.near_ids");
+    // Slots and candidates are per near-wall parcel of the last wall pass. A removal since (parcels leaving
+    // through an outlet in the step the checkpoint ends) emptied the DEM's near-wall list but not these:
+    // compute() rebuilds them from the ids at the next pass, so both lengths are valid.
+    column::read(in, nearIds_);
+    const std::size_t n = nearIds_.size();
+    if (!dem_->wallParcels.empty() && dem_->wallParcels.size() != n)
+        throw std::runtime_error(fmt::format("DEM column 'walls.near_ids' holds {} entries, expected 0 or {}", n,
+                                             dem_->wallParcels.size()));
     readOptional(in, candidateOffsets_, n + 1, "walls.candidate_offsets");
     column::read(in, candidates_);
     if (!candidateOffsets_.empty() && candidateOffsets_.back() != candidates_.size())

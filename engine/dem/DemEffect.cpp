@@ -48,7 +48,9 @@ std::vector<graph::Task> makeDemTasks(const CaseParams& params, graph::Simulatio
     // Sequential coupling (coupling.sequential): the sub-steps wait for the gas step and its velocity at the parcels.
     tasks.back().optionalReads = {"coupling.gas_at_parcels"};
     // The rebuild may sort the parcels: every parcel column is reordered (dem.parcel_order), so a sub-step task
-    // of another effect that indexes parcel columns reads dem.parcel_order to run after it.
+    // of another effect that indexes parcel columns reads dem.parcel_order to run after it. In the outer graph
+    // dem.locate removes parcels (every column compacts): an outer task that indexes parcel columns reads
+    // dem.cells, which dem.locate writes after the removal.
     task("dem.neighbours", {"dem.position"}, {}, {"dem.neighbours", "dem.parcel_order"},
          [&dem](const StepContext&) { dem.updateNeighbours(); });
     task("dem.pair_contacts", {"dem.neighbours"}, {}, {"dem.pair_contacts"},

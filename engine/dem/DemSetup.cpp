@@ -136,8 +136,8 @@ DemSystem& demSystemOf(const CaseParams& params, graph::SimulationState& state) 
     DemSystem& dem = state.emplace<DemSystem>(DemSettings::fromParams(params), state.fields);
     if (state.mesh) fillFromParams(dem, params, *state.mesh);
     state.demDt = dem.settings().dt;
-    // The parcel columns are reported with the store's fields; this is the rest (neighbour list, pair columns).
-    state.memory.push_back({"dem", [&dem] { return dem.memoryBytes() - dem.parcels.memoryBytes(); }});
+    // The parcel and pair columns are reported with the store's fields; this is the rest (neighbour list, ...).
+    state.memory.push_back({"dem", [&dem] { return dem.structureBytes(); }});
     registerDemCheckpoint(state, dem);
 
     // Output: the parcel columns with an output name (ParcelArrays.cpp) and what is derived from them. The

@@ -136,6 +136,7 @@ DemSystem::DemSystem(DemSettings settings, graph::FieldStore* store)
       law_(*model_, settings_.coarseGraining.contactLawScale(), settings_.coarseGraining.forceExponent) {
     if (rolling_ && !settings_.rotation)
         throw InputError("particles.rolling_friction: rolling resistance needs particles.rotation = true");
+    declarePairFields();
     // Identical materials (one material for parcels and walls): 1/Y* = 2 (1 − ν²)/Y,
     // 1/G* = 2 · 2 (2 − ν)(1 + ν)/Y (LIGGGHTS conventions).
     const double nu = settings_.poissonRatio, youngs = settings_.youngsModulus;
@@ -273,7 +274,43 @@ void DemSystem::resizePairs(std::size_t n) {
     }
 }
 
-void DemSystem::transferHistory(const std::vector<std::uint64_t>& oldKeys, const Pairs& old) {
+namespace {
+template <class T>
+void adoptPairColumn(graph::FieldStore& store, std::vector<T>& column, const char* name, const char* unit) {
+    graph::FieldSpec spec;
+    spec.name = name;
+    spec.owner = "dem";
+    spec.location = graph::Location::ContactPair;
+    spec.checkpointed = true;
+    spec.unit = unit;
+    store.adopt<T>(std::move(spec), column);
+}
+} // namespace
+
+void DemSystem::declarePairFields() {
+    graph::FieldStore& store = parcels.store;
+    adoptPairColumn(store, pairs.tangentialSpring, "dem.pair_tangential_spring", "m");
+    if (rolling_ && rolling_->needsHistory()) adoptPairColumn(store, pairs.rollingSpring, "dem.pair_rolling_spring", "m");
+    adoptPairColumn(store, pairs.force, "dem.pair_force", "N");
+    if (parcels.rotation) {
+        adoptPairColumn(store, pairs.torqueFirst, "dem.pair_torque_first", "N m");
+        adoptPairColumn(store, pairs.torqueSecond, "dem.pair_torque_second", "N m");
+    }
+    if (rolling_) {
+        adoptPairColumn(store, pairs.normal, "dem.pair_normal", "1");
+        adoptPairColumn(store, pairs.normalForce, "dem.pair_normal_force", "N");
+        adoptPairColumn(store, pairs.normalStiffness, "dem.pair_normal_stiffness", "N/m");
+        adoptPairColumn(store, pairs.rollingTorque, "dem.pair_rolling_torque", "N m");
+    }
+}
+
+std::size_t DemSystem::Pairs::memoryBytes() const {
+    auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
+    return bytes(tangentialSpring) + bytes(rollingSpring) + bytes(force) + bytes(torqueFirst) + bytes(torqueSecond) +
+           bytes(normal) + bytes(normalForce) + bytes(normalStiffness) + bytes(rollingTorque);
+}
+
+void DemSystem::transferHistory(const std::vector<std::uint64_t>& oldKeys, const PairHistory& old) {
     // Only pairs with a non-zero spring carry history; sorted by key (unique keys: the sort is deterministic).
     const bool withRolling = !old.rollingSpring.empty() && !pairs.rollingSpring.empty();
     std::vector<std::size_t> carried;
@@ -310,7 +347,7 @@ void DemSystem::updateNeighbours() {
             oldKeys[p] = a < b ? (a << 32) | b : (b << 32) | a;
         }
     });
-    Pairs old = std::move(pairs);
+    PairHistory old{std::move(pairs.tangentialSpring), std::move(pairs.rollingSpring)};
     const double skin = skinDistance();
     if (settings_.sortInterval > 0 && rebuildsSinceSort_++ % settings_.sortInterval == 0 && parcels.size() > 1) {
         const double maxRadius = *std::max_element(parcels.radius.begin(), parcels.radius.end());
@@ -602,12 +639,11 @@ double DemSystem::kineticEnergy() const {
         std::plus<double>());
 }
 
-std::size_t DemSystem::memoryBytes() const {
+std::size_t DemSystem::memoryBytes() const { return parcels.memoryBytes() + pairs.memoryBytes() + structureBytes(); }
+
+std::size_t DemSystem::structureBytes() const {
     auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
-    return parcels.memoryBytes() + neighbours.memoryBytes() + bytes(pairs.tangentialSpring) +
-           bytes(pairs.rollingSpring) + bytes(pairs.force) + bytes(pairs.torqueFirst) + bytes(pairs.torqueSecond) +
-           bytes(pairs.normal) + bytes(pairs.normalForce) + bytes(pairs.normalStiffness) +
-           bytes(pairs.rollingTorque) + fluid.memoryBytes() + bytes(wallParcels) + bytes(wallForce) + bytes(wallTorque) + bytes(oldIds_);
+    return neighbours.memoryBytes() + fluid.memoryBytes() + bytes(wallParcels) + bytes(wallForce) + bytes(wallTorque) + bytes(oldIds_);
 }
 
 std::size_t DemSystem::bytesPerParcel() const {

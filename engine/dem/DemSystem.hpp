@@ -135,7 +135,8 @@ public:
     double rollingInertia(std::size_t i) const;   // I_i + m_i r_i² (0 without rotation)
     double skinDistance() const;
 
-    // --- per-pair arrays (indexed like neighbours.first/second)
+    // --- per-pair arrays (indexed like neighbours.first/second): contact-pair fields of the store (adopted
+    // when the scene uses them: rotation, a rolling model, its history; an unused one stays empty, no field).
     NeighbourList neighbours;
     struct Pairs {
         std::vector<Vec3> tangentialSpring;
@@ -145,6 +146,7 @@ public:
         std::vector<Vec3> normal;             // rolling only: unit normal first → second
         std::vector<double> normalForce, normalStiffness;   // rolling only
         std::vector<Vec3> rollingTorque;      // rolling only: on the first parcel, minus on the second
+        std::size_t memoryBytes() const;
     } pairs;
 
     // --- health and accounting
@@ -157,7 +159,8 @@ public:
     double kineticEnergy() const;      // translational + rotational [J]
     long stepsDone() const { return steps_; }
     long stepsInProcess() const { return stepsInProcess_; }   // not checkpointed: tells a restart apart
-    std::size_t memoryBytes() const;
+    std::size_t memoryBytes() const;      // everything: the parcel and pair fields and the other structures
+    std::size_t structureBytes() const;   // what is not a field of the store (neighbour list, wall arrays)
     std::size_t bytesPerParcel() const;   // parcel columns + neighbour/pair arrays per parcel, at current size
 
     // Everything a bitwise-identical continuation needs (engine/dem/DemCheckpoint.cpp): parcel columns, fluid
@@ -168,10 +171,14 @@ public:
 
 private:
     DemSystem(DemSettings settings, graph::FieldStore* store);
+    void declarePairFields();   // the pair columns the scene uses, as contact-pair fields of the store
     void clearWallForces();
     // Effective radius and mass of a contact with this system's material and damping.
     PairProperties contactProperties(double radius, double mass, double youngs, double shear) const;
-    void transferHistory(const std::vector<std::uint64_t>& oldKeys, const Pairs& old);
+    struct PairHistory {
+        std::vector<Vec3> tangentialSpring, rollingSpring;
+    };
+    void transferHistory(const std::vector<std::uint64_t>& oldKeys, const PairHistory& old);
     void resizePairs(std::size_t n);
     std::uint64_t pairKey(std::size_t i, std::size_t j) const;
 

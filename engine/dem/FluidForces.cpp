@@ -8,7 +8,8 @@ namespace cgdem::dem {
 
 namespace {
 template <class T>
-std::vector<T>* declareColumn(graph::FieldStore& store, const char* name, const char* output, const char* unit, T initial) {
+void adoptColumn(graph::FieldStore& store, std::vector<T>& column, const char* name, const char* output, const char* unit,
+                 T initial) {
     graph::FieldSpec spec;
     spec.name = name;
     spec.owner = "coupling";
@@ -16,20 +17,21 @@ std::vector<T>* declareColumn(graph::FieldStore& store, const char* name, const 
     spec.outputName = output;
     spec.checkpointed = true;
     spec.unit = unit;
-    return &store.declare<T>(std::move(spec), 0, initial).values();
+    store.adopt<T>(std::move(spec), column, initial);
 }
 } // namespace
 
 void FluidForces::enable() {
     if (enabled()) return;
-    heldForce_ = declareColumn<Vec3>(store_, "coupling.held_force", "", "N", Vec3::Zero());
-    dragCoefficient_ = declareColumn<double>(store_, "coupling.drag_coefficient", "", "kg/s", 0.0);
-    gasVelocity_ = declareColumn<Vec3>(store_, "coupling.gas_velocity_at_parcel", "", "m/s", Vec3::Zero());
+    enabled_ = true;
+    adoptColumn<Vec3>(store_, heldForce_, "coupling.held_force", "", "N", Vec3::Zero());
+    adoptColumn<double>(store_, dragCoefficient_, "coupling.drag_coefficient", "", "kg/s", 0.0);
+    adoptColumn<Vec3>(store_, gasVelocity_, "coupling.gas_velocity_at_parcel", "", "m/s", Vec3::Zero());
     // At the parcel's current velocity: the drag the parcel feels, written as the .vtp's drag_force.
-    dragForce_ = declareColumn<Vec3>(store_, "coupling.drag_force", "drag_force", "N", Vec3::Zero());
-    unchargedImpulse_ = declareColumn<Vec3>(store_, "coupling.uncharged_impulse", "", "N s", Vec3::Zero());
-    couplingCell_ = declareColumn<std::int32_t>(store_, "coupling.coupling_cell", "", "", -1);
-    otherImpulse_ = declareColumn<Vec3>(store_, "coupling.other_impulse", "", "N s", Vec3::Zero());
+    adoptColumn<Vec3>(store_, dragForce_, "coupling.drag_force", "drag_force", "N", Vec3::Zero());
+    adoptColumn<Vec3>(store_, unchargedImpulse_, "coupling.uncharged_impulse", "", "N s", Vec3::Zero());
+    adoptColumn<std::int32_t>(store_, couplingCell_, "coupling.coupling_cell", "", "", -1);
+    adoptColumn<Vec3>(store_, otherImpulse_, "coupling.other_impulse", "", "N s", Vec3::Zero());
     elapsed = 0.0;
     removedImpulse.clear();
     removedCell.clear();

@@ -27,28 +27,39 @@
 
 namespace cgdem::dem {
 
-// The per-parcel columns are fields of the run's store (Location::Parcel, owner "coupling"), declared by
+// The per-parcel columns are fields of the run's store (Location::Parcel, owner "coupling"), adopted by
 // enable(): they move with the parcels, are checkpointed and reported with every other field.
 class FluidForces {
 public:
     explicit FluidForces(graph::FieldStore& store) : store_(store) {}
+    FluidForces(const FluidForces&) = delete;   // the store's removal hook refers to this object
+    FluidForces& operator=(const FluidForces&) = delete;
 
-    std::vector<Vec3>& heldForce() const { return *heldForce_; }             // [N]
-    std::vector<double>& dragCoefficient() const { return *dragCoefficient_; }   // K_i [kg/s]
-    std::vector<Vec3>& gasVelocity() const { return *gasVelocity_; }         // u [m/s]
-    std::vector<Vec3>& dragForce() const { return *dragForce_; }             // drag at the parcel's current velocity [N]
-    std::vector<Vec3>& unchargedImpulse() const { return *unchargedImpulse_; }   // ∫ drag dt − Δt F_predicted since the last coupling [N s]
-    std::vector<std::int32_t>& couplingCell() const { return *couplingCell_; }   // the cell the parcel exchanged momentum with, −1 = none
+    std::vector<Vec3>& heldForce() { return heldForce_; }                    // [N]
+    const std::vector<Vec3>& heldForce() const { return heldForce_; }
+    std::vector<double>& dragCoefficient() { return dragCoefficient_; }      // K_i [kg/s]
+    const std::vector<double>& dragCoefficient() const { return dragCoefficient_; }
+    std::vector<Vec3>& gasVelocity() { return gasVelocity_; }                // u [m/s]
+    const std::vector<Vec3>& gasVelocity() const { return gasVelocity_; }
+    std::vector<Vec3>& dragForce() { return dragForce_; }                    // drag at the parcel's current velocity [N]
+    const std::vector<Vec3>& dragForce() const { return dragForce_; }
+    // ∫ drag dt − Δt F_predicted since the last coupling [N s]
+    std::vector<Vec3>& unchargedImpulse() { return unchargedImpulse_; }
+    const std::vector<Vec3>& unchargedImpulse() const { return unchargedImpulse_; }
+    // The cell the parcel exchanged momentum with, −1 = none.
+    std::vector<std::int32_t>& couplingCell() { return couplingCell_; }
+    const std::vector<std::int32_t>& couplingCell() const { return couplingCell_; }
     // ∫ F_other dt (contacts, walls, gravity) since the last coupling over `elapsed` seconds: the coupling
     // predicts the drag of the next gas step with this average, not with one sub-step's contact force,
     // which fluctuates on the contact time scale and would hand the gas the contact network's noise.
-    std::vector<Vec3>& otherImpulse() const { return *otherImpulse_; }       // [N s]
+    std::vector<Vec3>& otherImpulse() { return otherImpulse_; }              // [N s]
+    const std::vector<Vec3>& otherImpulse() const { return otherImpulse_; }
     double elapsed = 0.0;                     // [s]
     // Uncharged impulse of parcels removed since the last coupling, with their coupling cell.
     std::vector<Vec3> removedImpulse;
     std::vector<std::int32_t> removedCell;
 
-    bool enabled() const { return heldForce_ != nullptr; }
+    bool enabled() const { return enabled_; }
     // A coupled run: declares the columns (zero for every parcel present) and the removal hook that keeps
     // the uncharged impulse of a leaving parcel.
     void enable();
@@ -60,13 +71,11 @@ public:
 
 private:
     graph::FieldStore& store_;
-    std::vector<Vec3>* heldForce_ = nullptr;
-    std::vector<double>* dragCoefficient_ = nullptr;
-    std::vector<Vec3>* gasVelocity_ = nullptr;
-    std::vector<Vec3>* dragForce_ = nullptr;
-    std::vector<Vec3>* unchargedImpulse_ = nullptr;
-    std::vector<std::int32_t>* couplingCell_ = nullptr;
-    std::vector<Vec3>* otherImpulse_ = nullptr;
+    bool enabled_ = false;
+    // The DEM's own vectors, adopted by the store as parcel fields when enabled (empty otherwise).
+    std::vector<Vec3> heldForce_, gasVelocity_, dragForce_, unchargedImpulse_, otherImpulse_;
+    std::vector<double> dragCoefficient_;
+    std::vector<std::int32_t> couplingCell_;
 };
 
 } // namespace cgdem::dem

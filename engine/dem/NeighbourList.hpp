@@ -32,7 +32,7 @@ public:
     // The whole list with its reference positions (checkpoints): a restart continues with the same pairs in
     // the same order and rebuilds exactly when the uninterrupted run does.
     void saveCheckpoint(std::ostream& out) const;
-    void loadCheckpoint(std::istream& in, std::size_t parcelCount);
+    void loadCheckpoint(std::istream& in, std::size_t parcelCount, std::size_t builtCount);
 
     std::vector<std::uint32_t> first, second;    // pair p joins parcels first[p] < second[p]
     std::vector<std::uint32_t> firstOffsets;     // pairs of parcel i as first: [firstOffsets[i], firstOffsets[i+1])

@@ -4,40 +4,42 @@ namespace cgdem::dem {
 
 namespace {
 template <class T>
-std::vector<T>& column(graph::FieldStore& store, const char* name, const char* output, bool checkpointed, const char* unit,
-                       T initial = T{}) {
+int adopt(graph::FieldStore& store, std::vector<T>& column, const char* name, const char* output, const char* unit,
+          T initial = T{}) {
     graph::FieldSpec spec;
     spec.name = name;
     spec.owner = "dem";
     spec.location = graph::Location::Parcel;
     spec.outputName = output;
-    spec.checkpointed = checkpointed;
+    spec.checkpointed = true;   // every core column is carried across steps
     spec.unit = unit;
-    return store.declare<T>(std::move(spec), 0, initial).values();
+    return store.adopt<T>(std::move(spec), column, initial).id();
 }
 } // namespace
 
-// Declaration order is output order in the .vtp files. Every core column is carried across steps.
-ParcelArrays::ParcelArrays(bool withRotation) : ParcelArrays(*new graph::FieldStore, withRotation) {
-    ownStore_.reset(&store);
-}
+ParcelArrays::ParcelArrays(bool withRotation) : ParcelArrays(std::make_unique<graph::FieldStore>(), nullptr, withRotation) {}
 
-ParcelArrays::ParcelArrays(graph::FieldStore& fieldStore, bool withRotation)
-    : store(fieldStore), rotation(withRotation),
-      position(column<Vec3>(store, "dem.position", "", true, "m", Vec3::Zero())),
-      velocity(column<Vec3>(store, "dem.velocity", "velocity", true, "m/s", Vec3::Zero())),
-      force(column<Vec3>(store, "dem.force", "force", true, "N", Vec3::Zero())),
-      radius(column<double>(store, "dem.radius", "", true, "m")),
-      mass(column<double>(store, "dem.mass", "mass", true, "kg")),
-      primaryDiameter(column<double>(store, "dem.primary_diameter", "primary_diameter", true, "m")),
-      scaleFactor(column<double>(store, "dem.scale_factor", "scale_factor", true, "1")),
-      material(column<std::uint16_t>(store, "dem.material", "", true, "")),
-      cell(column<std::int32_t>(store, "dem.cell", "", true, "", -1)),
-      id(column<ParcelId>(store, "dem.id", "id", true, "")),
-      angularVelocity(withRotation ? column<Vec3>(store, "dem.angular_velocity", "angular_velocity", true, "rad/s", Vec3::Zero())
-                                   : noRotationVectors_[0]),
-      torque(withRotation ? column<Vec3>(store, "dem.torque", "", true, "N m", Vec3::Zero()) : noRotationVectors_[1]),
-      inertia(withRotation ? column<double>(store, "dem.inertia", "", true, "kg m2") : noInertia_) {
+ParcelArrays::ParcelArrays(graph::FieldStore& fieldStore, bool withRotation) : ParcelArrays(nullptr, &fieldStore, withRotation) {}
+
+// Declaration order is output order in the .vtp files.
+ParcelArrays::ParcelArrays(std::unique_ptr<graph::FieldStore> own, graph::FieldStore* given, bool withRotation)
+    : ownStore_(std::move(own)), store(given ? *given : *ownStore_), rotation(withRotation),
+      radiusOut_(std::make_shared<const std::vector<double>*>(&radius)) {
+    fieldIds_ = {adopt(store, position, "dem.position", "", "m", Vec3(Vec3::Zero())),
+                 adopt(store, velocity, "dem.velocity", "velocity", "m/s", Vec3(Vec3::Zero())),
+                 adopt(store, force, "dem.force", "force", "N", Vec3(Vec3::Zero())),
+                 adopt(store, radius, "dem.radius", "", "m"),
+                 adopt(store, mass, "dem.mass", "mass", "kg"),
+                 adopt(store, primaryDiameter, "dem.primary_diameter", "primary_diameter", "m"),
+                 adopt(store, scaleFactor, "dem.scale_factor", "scale_factor", "1"),
+                 adopt(store, material, "dem.material", "", ""),
+                 adopt(store, cell, "dem.cell", "", "", std::int32_t{-1}),
+                 adopt(store, id, "dem.id", "id", "")};
+    if (rotation) {
+        fieldIds_.push_back(adopt(store, angularVelocity, "dem.angular_velocity", "angular_velocity", "rad/s", Vec3(Vec3::Zero())));
+        fieldIds_.push_back(adopt(store, torque, "dem.torque", "", "N m", Vec3(Vec3::Zero())));
+        fieldIds_.push_back(adopt(store, inertia, "dem.inertia", "", "kg m2"));
+    }
     // Derived for output: the diameter from the radius.
     auto diameter = std::make_shared<std::vector<double>>();
     graph::FieldSpec spec;
@@ -46,19 +48,29 @@ ParcelArrays::ParcelArrays(graph::FieldStore& fieldStore, bool withRotation)
     spec.location = graph::Location::Parcel;
     spec.outputName = "diameter";
     spec.unit = "m";
-    store.declareDerived(std::move(spec), 1, [radii = &radius, diameter] {
-        diameter->resize(radii->size());
-        for (std::size_t i = 0; i < diameter->size(); ++i) (*diameter)[i] = 2.0 * (*radii)[i];
+    store.declareDerived(std::move(spec), 1, [radii = radiusOut_, diameter] {
+        const std::vector<double>& r = **radii;
+        diameter->resize(r.size());
+        for (std::size_t i = 0; i < diameter->size(); ++i) (*diameter)[i] = 2.0 * r[i];
         return std::span<const double>(*diameter);
     });
 }
 
 ParcelArrays::ParcelArrays(ParcelArrays&& o) noexcept
-    : ownStore_(std::move(o.ownStore_)), store(o.store), rotation(o.rotation), position(o.position), velocity(o.velocity),
-      force(o.force), radius(o.radius), mass(o.mass), primaryDiameter(o.primaryDiameter), scaleFactor(o.scaleFactor),
-      material(o.material), cell(o.cell), id(o.id),
-      angularVelocity(o.rotation ? o.angularVelocity : noRotationVectors_[0]),
-      torque(o.rotation ? o.torque : noRotationVectors_[1]), inertia(o.rotation ? o.inertia : noInertia_) {}
+    : ownStore_(std::move(o.ownStore_)), store(o.store), rotation(o.rotation), position(std::move(o.position)),
+      velocity(std::move(o.velocity)), force(std::move(o.force)), radius(std::move(o.radius)), mass(std::move(o.mass)),
+      primaryDiameter(std::move(o.primaryDiameter)), scaleFactor(std::move(o.scaleFactor)), material(std::move(o.material)),
+      cell(std::move(o.cell)), id(std::move(o.id)), angularVelocity(std::move(o.angularVelocity)), torque(std::move(o.torque)),
+      inertia(std::move(o.inertia)), fieldIds_(std::move(o.fieldIds_)), radiusOut_(std::move(o.radiusOut_)) {
+    rebindAll();
+}
+
+void ParcelArrays::rebindAll() {
+    void* columns[] = {&position, &velocity, &force, &radius, &mass, &primaryDiameter, &scaleFactor, &material, &cell, &id,
+                       &angularVelocity, &torque, &inertia};
+    for (std::size_t k = 0; k < fieldIds_.size(); ++k) store.rebind(fieldIds_[k], columns[k]);
+    *radiusOut_ = &radius;
+}
 
 std::size_t ParcelArrays::add(const Vec3& x, const Vec3& v, double parcelRadius, double parcelMass, double d0,
                               double l, std::uint16_t materialIndex, ParcelId parcelId) {

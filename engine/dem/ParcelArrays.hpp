@@ -20,17 +20,18 @@ namespace cgdem::dem {
 using Vec3 = Eigen::Vector3d;
 using ParcelId = std::int64_t;   // stable identity, survives spatial sorting and removal
 
-// The core parcel columns, declared in the run's field store (engine/graph/FieldStore.hpp) by the DEM: the
-// members are the store's own vectors, so the DEM's inner loops index them directly, and every column any
-// effect registers at Location::Parcel moves with them on add, compact and permute.
+// The core parcel columns: the DEM's own vectors (its inner loops index them directly), adopted by the run's
+// field store (engine/graph/FieldStore.hpp), so every column any effect registers at Location::Parcel moves
+// with them on add, compact and permute, and checkpoints, output and memory reports see them as fields.
 struct ParcelArrays {
 private:
     std::unique_ptr<graph::FieldStore> ownStore_;   // parcels outside a run (tests, tools) own their store
+    ParcelArrays(std::unique_ptr<graph::FieldStore> own, graph::FieldStore* given, bool withRotation);
 
 public:
     ParcelArrays(graph::FieldStore& store, bool withRotation);
     explicit ParcelArrays(bool withRotation = true);
-    // A moved-to set names the same columns (and takes over an owned store).
+    // A moved-to set takes over the columns (and an owned store), which it rebinds in the store.
     ParcelArrays(ParcelArrays&& other) noexcept;
     ParcelArrays(const ParcelArrays&) = delete;
     ParcelArrays& operator=(const ParcelArrays&) = delete;
@@ -38,26 +39,20 @@ public:
     graph::FieldStore& store;
     const bool rotation;
 
-private:
-    // Stand-ins for the rotation columns of a scene without rotation: empty, never grown.
-    std::vector<Vec3> noRotationVectors_[2];
-    std::vector<double> noInertia_;
-
-public:
-    std::vector<Vec3>& position;          // [m]
-    std::vector<Vec3>& velocity;          // [m/s]
-    std::vector<Vec3>& force;             // total force of the last gather [N]
-    std::vector<double>& radius;          // parcel radius [m]
-    std::vector<double>& mass;            // [kg]
-    std::vector<double>& primaryDiameter; // d0 [m]
-    std::vector<double>& scaleFactor;     // l = d_parcel / d0
-    std::vector<std::uint16_t>& material; // index into the material table
-    std::vector<std::int32_t>& cell;      // mesh cell holding the centre, -1 = not located
-    std::vector<ParcelId>& id;
-    // Only when rotation is on (empty otherwise):
-    std::vector<Vec3>& angularVelocity;   // [rad/s]
-    std::vector<Vec3>& torque;            // [N m]
-    std::vector<double>& inertia;         // moment of inertia of a solid sphere, 2/5 m r^2 [kg m^2]
+    std::vector<Vec3> position;          // [m]
+    std::vector<Vec3> velocity;          // [m/s]
+    std::vector<Vec3> force;             // total force of the last gather [N]
+    std::vector<double> radius;          // parcel radius [m]
+    std::vector<double> mass;            // [kg]
+    std::vector<double> primaryDiameter; // d0 [m]
+    std::vector<double> scaleFactor;     // l = d_parcel / d0
+    std::vector<std::uint16_t> material; // index into the material table
+    std::vector<std::int32_t> cell;      // mesh cell holding the centre, -1 = not located
+    std::vector<ParcelId> id;
+    // Only when rotation is on (empty, and no field, otherwise):
+    std::vector<Vec3> angularVelocity;   // [rad/s]
+    std::vector<Vec3> torque;            // [N m]
+    std::vector<double> inertia;         // moment of inertia of a solid sphere, 2/5 m r^2 [kg m^2]
 
     std::size_t size() const { return position.size(); }
     bool empty() const { return position.empty(); }
@@ -75,6 +70,11 @@ public:
     // Heap bytes of all parcel columns of the store and their per-parcel cost (capacity, not only size).
     std::size_t memoryBytes() const;
     std::size_t bytesPerParcel() const { return store.bytesPerParcel(); }
+
+private:
+    void rebindAll();
+    std::vector<int> fieldIds_;                               // of the adopted columns, in member order
+    std::shared_ptr<const std::vector<double>*> radiusOut_;   // what the derived diameter reads
 };
 
 } // namespace cgdem::dem

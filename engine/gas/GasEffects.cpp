@@ -22,12 +22,11 @@ namespace {
 constexpr double kGasSpeedBound = 340.0;   // [m/s], about the speed of sound in air
 
 
-// What the effect keeps between steps: the solver, interleaved copies for output, and run statistics.
+// What the effect keeps between steps: the solver and run statistics.
 struct GasRun {
     GasRun(std::shared_ptr<const mesh::Mesh> mesh, GasSettings settings, GasBoundary boundary, graph::FieldStore& store)
         : solver(std::move(mesh), std::move(settings), std::move(boundary), &store) {}
     GasSolver solver;
-    std::vector<double> velocityOut, pressureOut;
     GasStepReport last;
     TurbulenceStepReport lastTurbulence;
     long turbulenceClipped = 0;   // cells where a floor of k or e acted, summed over steps
@@ -37,15 +36,6 @@ struct GasRun {
     CourantMaximum maxCourant;        // cell Courant number over the run, and where
     double maxCourantTime = 0.0;
 
-    void publish() {
-        const auto& state = solver.state();
-        const long n = state.pressure.size();
-        velocityOut.resize(3 * n);
-        for (long c = 0; c < n; ++c)
-            for (int i = 0; i < 3; ++i) velocityOut[3 * c + i] = state.velocity(c, i);
-        const ScalarField p = solver.staticPressure();
-        pressureOut.assign(p.data(), p.data() + n);
-    }
 };
 
 std::vector<graph::Task> makeGasTasks(const CaseParams& params, graph::SimulationState& state) {
@@ -63,7 +53,6 @@ std::vector<graph::Task> makeGasTasks(const CaseParams& params, graph::Simulatio
         const double eps = params.gas->voidage;
         run.solver.prescribeVoidage([eps](const Vec3&) { return eps; });
     }
-    run.publish();
     const GasState& gas = run.solver.state();
     // A step that carries the inflow through more than the cell behind the inlet cannot be right from the
     // first step on: refused at start-up (and by `cgdem check`) unless gas.force_dt.
@@ -77,11 +66,18 @@ std::vector<graph::Task> makeGasTasks(const CaseParams& params, graph::Simulatio
             configName, params.gas->dt, inlet.value, kInletCourantLimit,
             params.gas->dt * kInletCourantLimit / inlet.value));
     const long nCells = gas.pressure.size();
-    state.cellFields.push_back({"voidage", 1, [&gas, nCells] { return std::span<const double>(gas.voidage.data(), nCells); }, {}});
-    state.cellFields.push_back({"gas_velocity", 3, [&run] { return std::span<const double>(run.velocityOut); }, {}});
-    state.cellFields.push_back({"pressure", 1, [&run] { return std::span<const double>(run.pressureOut); }, {}});
-    state.cellFields.push_back({"exchange_coefficient", 1,
-                                [&gas, nCells] { return std::span<const double>(gas.exchangeCoefficient.data(), nCells); }, {}});
+    // Output: the gas fields with a VTK name (GasState.cpp) and the static pressure p = p_rgh + rho g . x.
+    graph::FieldSpec staticPressure;
+    staticPressure.name = "gas.static_pressure";
+    staticPressure.owner = "gas";
+    staticPressure.location = graph::Location::Cell;
+    staticPressure.outputName = "pressure";
+    staticPressure.unit = "Pa";
+    auto pressureOut = std::make_shared<ScalarField>();
+    state.fields.declareDerived(std::move(staticPressure), 1, [&run, pressureOut] {
+        *pressureOut = run.solver.staticPressure();
+        return std::span<const double>(pressureOut->data(), static_cast<std::size_t>(pressureOut->size()));
+    });
     state.summaryValues["conservation.gas_mass_imbalance_rel"] = [&run] { return run.worstImbalance; };
     state.summaryValues["gas.pressure_iterations_per_step"] = [&run] {
         return run.steps > 0 ? static_cast<double>(run.pressureIterations) / run.steps : 0.0;
@@ -112,7 +108,7 @@ std::vector<graph::Task> makeGasTasks(const CaseParams& params, graph::Simulatio
     state.summaryValues["gas.max_velocity_m_s"] = [&run] { return run.solver.state().velocity.rowwise().norm().maxCoeff(); };
     state.memory.push_back({"gas", [&run] { return run.solver.memoryBytes(); }});
     // The solver's fields and the run statistics the summary reports (so that a restarted run's summary
-    // matches the uninterrupted one); the published output copies are refreshed from the solver.
+    // matches the uninterrupted one).
     state.checkpointSections.push_back(
         {"gas.solver",
          [&run](std::ostream& out) {
@@ -134,7 +130,6 @@ std::vector<graph::Task> makeGasTasks(const CaseParams& params, graph::Simulatio
              run.maxCourant.value = graph::checkpoint::read<double>(in);
              run.maxCourant.cell = static_cast<mesh::Index>(graph::checkpoint::read<std::int64_t>(in));
              run.maxCourantTime = graph::checkpoint::read<double>(in);
-             run.publish();
          }});
 
     graph::Task step;
@@ -205,7 +200,6 @@ std::vector<graph::Task> makeGasTasks(const CaseParams& params, graph::Simulatio
             run.maxCourant = courant;
             run.maxCourantTime = context.time;
         }
-        run.publish();
     };
     tasks.insert(tasks.begin(), std::move(step));
     return tasks;

@@ -37,17 +37,6 @@ namespace {
 constexpr double kCellsPerPressureAggregate = 64.0;
 } // namespace
 
-namespace {
-VectorField& declarePressureGradient(graph::FieldStore& store, long cells) {
-    graph::FieldSpec spec;
-    spec.name = "gas.pressure_gradient";
-    spec.owner = "gas";
-    spec.location = graph::Location::Cell;
-    spec.unit = "Pa/m";   // recomputed every step: not carried
-    return store.declareValue<VectorField>(spec, VectorField::Zero(cells, 3)).get();
-}
-} // namespace
-
 GasSolver::GasSolver(std::shared_ptr<const mesh::Mesh> mesh, GasSettings settings, GasBoundary boundary, graph::FieldStore* store)
     : ownStore_(store ? nullptr : std::make_unique<graph::FieldStore>()), store_(store ? *store : *ownStore_),
       mesh_(std::move(mesh)), settings_(std::move(settings)), boundary_(std::move(boundary)),
@@ -61,8 +50,7 @@ GasSolver::GasSolver(std::shared_ptr<const mesh::Mesh> mesh, GasSettings setting
       boundaryPressure_(mesh_->nBoundaryFaces(), 0.0),
       state_(store_, mesh_->nCells(), mesh_->nFaces(), mesh_->nBoundaryFaces()), momentum_(pattern_),
       pressureEquation_(pattern_), momentumSource_(VectorField::Zero(mesh_->nCells(), 3)),
-      pressureCoefficient_(ScalarField::Ones(mesh_->nCells())),
-      pressureGradientValues_(declarePressureGradient(store_, mesh_->nCells())) {
+      pressureCoefficient_(ScalarField::Ones(mesh_->nCells())) {
     const mesh::Mesh& m = *mesh_;
     bool anyNonOrthogonalFace = false;
     for (mesh::Index f = 0; f < m.nFaces() && !anyNonOrthogonalFace; ++f)
@@ -70,6 +58,12 @@ GasSolver::GasSolver(std::shared_ptr<const mesh::Mesh> mesh, GasSettings setting
     nonOrthogonalCorrectors_ =
         anyNonOrthogonalFace || gradientOrder_ != GradientOrder::Linear ? settings_.nonOrthogonalCorrectors : 0;
     pressureGradientValues_ = VectorField::Zero(m.nCells(), 3);
+    graph::FieldSpec gradient;
+    gradient.name = "gas.pressure_gradient";
+    gradient.owner = "gas";
+    gradient.location = graph::Location::Cell;
+    gradient.unit = "Pa/m";   // recomputed every step: not carried
+    store_.adoptValue(std::move(gradient), pressureGradientValues_);
     pressureForceGradient_ = VectorField::Zero(m.nCells(), 3);
     // Read by the face corrections before the first pressure gradient when there is no momentum predictor.
     if (gradientOrder_ == GradientOrder::Quadratic) pressureHessian_ = HessianField::Zero(m.nCells(), 6);

@@ -131,8 +131,7 @@ private:
     ScalarField pressureCoefficient_;        // eps (Model A) or 1 (Model B)
     // pressureGradientValues_: the least-squares gradient of p_rgh (face corrections, skewness, boundary
     // pressure, parcels); pressureForceGradient_: the Gauss gradient, the gas's pressure force.
-    VectorField velocityGradients_[3], pressureForceGradient_;
-    VectorField& pressureGradientValues_;   // the store's gas.pressure_gradient
+    VectorField velocityGradients_[3], pressureGradientValues_, pressureForceGradient_;   // the second adopted as gas.pressure_gradient
     HessianField velocityHessians_[3], pressureHessian_;
     // ∇u^n and ∇u^{n-1} (BDF2) per component: allocated only when FaceDeltas holds skewness vectors.
     VectorField oldVelocityGradients_[3], oldOldVelocityGradients_[3];

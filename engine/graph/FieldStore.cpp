@@ -39,62 +39,68 @@ const char* stencilName(Stencil stencil) {
 
 namespace detail {
 
+constexpr std::size_t kAnyCount = static_cast<std::size_t>(-1);   // a load that takes the saved length (pairs)
+
 template <class T>
 struct Column final : ColumnBase {
-    std::vector<T> values;
+    std::vector<T> owned;        // the storage of a declared field; an adopted one lives with its owner
+    std::vector<T>* storage;
     T initial;
-    Column(std::size_t size, T init) : values(size, init), initial(init) {}
+    Column(std::size_t size, T init) : owned(size, init), storage(&owned), initial(init) {}
+    Column(std::vector<T>& external, T init) : storage(&external), initial(init) {}
+    std::vector<T>& values() const { return *storage; }
+    void rebind(void* external) override { storage = static_cast<std::vector<T>*>(external); }
 
     // Elements as raw bytes: Eigen's fixed vectors are their contiguous doubles, the others trivially copyable.
-    const char* bytes() const { return reinterpret_cast<const char*>(values.data()); }
-    std::size_t size() const override { return values.size(); }
-    std::size_t capacityBytes() const override { return values.capacity() * sizeof(T); }
+    const char* bytes() const { return reinterpret_cast<const char*>(values().data()); }
+    std::size_t size() const override { return values().size(); }
+    std::size_t capacityBytes() const override { return values().capacity() * sizeof(T); }
     std::size_t elementBytes() const override { return sizeof(T); }
     int components() const override { return ElementTraits<T>::components; }
     bool integer() const override { return !std::is_same_v<T, double> && !std::is_same_v<T, Eigen::Vector3d>; }
     const char* typeName() const override { return ElementTraits<T>::name; }
-    void appendDefault(std::size_t count) override { values.insert(values.end(), count, initial); }
-    void reserve(std::size_t count) override { values.reserve(count); }
+    void appendDefault(std::size_t count) override { values().insert(values().end(), count, initial); }
+    void reserve(std::size_t count) override { values().reserve(count); }
     void compact(const std::vector<char>& keep) override {
         std::size_t out = 0;
-        for (std::size_t i = 0; i < values.size(); ++i)
-            if (keep[i]) values[out++] = values[i];
-        values.resize(out);
+        for (std::size_t i = 0; i < values().size(); ++i)
+            if (keep[i]) values()[out++] = values()[i];
+        values().resize(out);
     }
     void permute(const std::vector<std::size_t>& order) override {
-        const std::vector<T> copy = values;
+        const std::vector<T> copy = values();
         tbb::parallel_for(tbb::blocked_range<std::size_t>(0, order.size(), 4096), [&](const tbb::blocked_range<std::size_t>& r) {
-            for (std::size_t k = r.begin(); k < r.end(); ++k) values[k] = copy[order[k]];
+            for (std::size_t k = r.begin(); k < r.end(); ++k) values()[k] = copy[order[k]];
         });
     }
     void save(std::ostream& out) const override {
-        checkpoint::write<std::uint64_t>(out, values.size());
-        out.write(bytes(), static_cast<std::streamsize>(values.size() * sizeof(T)));
+        checkpoint::write<std::uint64_t>(out, values().size());
+        out.write(bytes(), static_cast<std::streamsize>(values().size() * sizeof(T)));
     }
     void load(std::istream& in, std::size_t expected, const std::string& name) override {
         const auto count = checkpoint::read<std::uint64_t>(in);
-        if (count != expected)
+        if (expected != kAnyCount && count != expected)
             throw std::runtime_error(fmt::format("field '{}' holds {} entries in the checkpoint, this scene has {}", name, count, expected));
         std::vector<char> raw(static_cast<std::size_t>(count) * sizeof(T));
         if (!in.read(raw.data(), static_cast<std::streamsize>(raw.size()))) throw std::runtime_error("checkpoint section ends early");
-        values.resize(static_cast<std::size_t>(count));
-        if (!raw.empty()) std::memcpy(static_cast<void*>(values.data()), raw.data(), raw.size());
+        values().resize(static_cast<std::size_t>(count));
+        if (!raw.empty()) std::memcpy(static_cast<void*>(values().data()), raw.data(), raw.size());
     }
     std::span<const double> real(std::vector<double>& buffer) const override {
         if constexpr (std::is_same_v<T, double>) {
-            return {values.data(), values.size()};
+            return {values().data(), values().size()};
         } else if constexpr (std::is_same_v<T, Eigen::Vector3d>) {
-            return {values.empty() ? nullptr : values.front().data(), 3 * values.size()};
+            return {values().empty() ? nullptr : values().front().data(), 3 * values().size()};
         } else {
-            buffer.assign(values.begin(), values.end());
+            buffer.assign(values().begin(), values().end());
             return buffer;
         }
     }
     std::span<const std::int64_t> integers(std::vector<std::int64_t>& buffer) const override {
         if constexpr (std::is_same_v<T, std::int64_t>) {
-            return {values.data(), values.size()};
+            return {values().data(), values().size()};
         } else if constexpr (std::is_integral_v<T>) {
-            buffer.assign(values.begin(), values.end());
+            buffer.assign(values().begin(), values().end());
             return buffer;
         } else {
             buffer.clear();
@@ -106,41 +112,45 @@ struct Column final : ColumnBase {
 // A field that is one Eigen object: rows are the entries (cells or faces), columns the components.
 template <class T>
 struct ObjectColumn final : ColumnBase {
-    T value;
-    long extent;   // the declared number of entries: a checkpoint holds this many or none; declared empty: sized on demand
-    explicit ObjectColumn(T initial) : value(std::move(initial)), extent(static_cast<long>(value.rows())) {}
+    T owned;      // the storage of a declared field; an adopted one lives with its owner
+    T* storage;
+    long extent;   // the declared number of entries, which a checkpoint must hold; declared empty: sized on demand (the owner checks)
+    explicit ObjectColumn(T initial) : owned(std::move(initial)), storage(&owned), extent(static_cast<long>(owned.rows())) {}
+    explicit ObjectColumn(T* external) : storage(external), extent(static_cast<long>(external->rows())) {}
+    T& value() const { return *storage; }
+    void rebind(void* external) override { storage = static_cast<T*>(external); }
 
-    std::size_t size() const override { return static_cast<std::size_t>(value.rows()); }
-    std::size_t capacityBytes() const override { return static_cast<std::size_t>(value.size()) * sizeof(double); }
+    std::size_t size() const override { return static_cast<std::size_t>(value().rows()); }
+    std::size_t capacityBytes() const override { return static_cast<std::size_t>(value().size()) * sizeof(double); }
     std::size_t elementBytes() const override { return static_cast<std::size_t>(T::ColsAtCompileTime) * sizeof(double); }
     int components() const override { return T::ColsAtCompileTime; }
     bool integer() const override { return false; }
-    const char* typeName() const override { return T::ColsAtCompileTime == 1 ? "f64" : "f64x3 (by component)"; }
+    const char* typeName() const override { return T::ColsAtCompileTime == 1 ? "f64" : "f64x3 by component"; }
     [[noreturn]] static void notParcel() { throw std::logic_error("field store: an object field does not move with parcels"); }
     void appendDefault(std::size_t) override { notParcel(); }
     void reserve(std::size_t) override {}
     void compact(const std::vector<char>&) override { notParcel(); }
     void permute(const std::vector<std::size_t>&) override { notParcel(); }
     void save(std::ostream& out) const override {
-        checkpoint::write<std::uint64_t>(out, static_cast<std::uint64_t>(value.rows()));
-        out.write(reinterpret_cast<const char*>(value.data()), static_cast<std::streamsize>(value.size() * sizeof(double)));
+        checkpoint::write<std::uint64_t>(out, static_cast<std::uint64_t>(value().rows()));
+        out.write(reinterpret_cast<const char*>(value().data()), static_cast<std::streamsize>(value().size() * sizeof(double)));
     }
     void load(std::istream& in, std::size_t, const std::string& name) override {
         const auto rows = checkpoint::read<std::uint64_t>(in);
-        if (extent != 0 && static_cast<long>(rows) != extent && rows != 0)
+        if (extent != 0 && static_cast<long>(rows) != extent)
             throw std::runtime_error(fmt::format("field '{}' holds {} entries in the checkpoint, this scene has {}", name, rows, extent));
-        value.resize(static_cast<long>(rows), T::ColsAtCompileTime);
-        if (!in.read(reinterpret_cast<char*>(value.data()), static_cast<std::streamsize>(value.size() * sizeof(double))))
+        value().resize(static_cast<long>(rows), T::ColsAtCompileTime);
+        if (!in.read(reinterpret_cast<char*>(value().data()), static_cast<std::streamsize>(value().size() * sizeof(double))))
             throw std::runtime_error("checkpoint section ends early");
     }
     std::span<const double> real(std::vector<double>& buffer) const override {
         if constexpr (T::ColsAtCompileTime == 1) {
-            return {value.data(), static_cast<std::size_t>(value.size())};
+            return {value().data(), static_cast<std::size_t>(value().size())};
         } else {
             // Output interleaves the components (x0 y0 z0 x1 ...).
-            buffer.resize(static_cast<std::size_t>(value.size()));
-            for (long r = 0; r < value.rows(); ++r)
-                for (int d = 0; d < T::ColsAtCompileTime; ++d) buffer[T::ColsAtCompileTime * r + d] = value(r, d);
+            buffer.resize(static_cast<std::size_t>(value().size()));
+            for (long r = 0; r < value().rows(); ++r)
+                for (int d = 0; d < T::ColsAtCompileTime; ++d) buffer[T::ColsAtCompileTime * r + d] = value()(r, d);
             return buffer;
         }
     }
@@ -165,11 +175,18 @@ FieldStore::~FieldStore() = default;
 template <class T>
 std::unique_ptr<detail::ColumnBase> FieldStore::makeColumn(std::size_t size, T initial, void** values) {
     auto column = std::make_unique<detail::Column<T>>(size, initial);
-    *values = &column->values;
+    *values = column->storage;
     return column;
 }
 
-#define CGDEM_FIELD_TYPE(T) template std::unique_ptr<detail::ColumnBase> FieldStore::makeColumn<T>(std::size_t, T, void**);
+template <class T>
+std::unique_ptr<detail::ColumnBase> FieldStore::adoptColumn(std::vector<T>& external, T initial) {
+    return std::make_unique<detail::Column<T>>(external, initial);
+}
+
+#define CGDEM_FIELD_TYPE(T)                                                                          \
+    template std::unique_ptr<detail::ColumnBase> FieldStore::makeColumn<T>(std::size_t, T, void**); \
+    template std::unique_ptr<detail::ColumnBase> FieldStore::adoptColumn<T>(std::vector<T>&, T);
 CGDEM_FIELD_TYPE(double)
 CGDEM_FIELD_TYPE(Eigen::Vector3d)
 CGDEM_FIELD_TYPE(std::int32_t)
@@ -182,11 +199,25 @@ CGDEM_FIELD_TYPE(std::uint8_t)
 template <class T>
 std::unique_ptr<detail::ColumnBase> FieldStore::makeObject(T initial, void** value) {
     auto column = std::make_unique<detail::ObjectColumn<T>>(std::move(initial));
-    *value = &column->value;
+    *value = column->storage;
     return column;
 }
 template std::unique_ptr<detail::ColumnBase> FieldStore::makeObject<CellScalars>(CellScalars, void**);
 template std::unique_ptr<detail::ColumnBase> FieldStore::makeObject<CellVectors>(CellVectors, void**);
+
+template <class T>
+std::unique_ptr<detail::ColumnBase> FieldStore::adoptObject(T& external) {
+    return std::make_unique<detail::ObjectColumn<T>>(&external);
+}
+template std::unique_ptr<detail::ColumnBase> FieldStore::adoptObject<CellScalars>(CellScalars&);
+template std::unique_ptr<detail::ColumnBase> FieldStore::adoptObject<CellVectors>(CellVectors&);
+
+void FieldStore::rebind(int id, void* storage) {
+    Entry& e = fields_.at(id);
+    if (!e.column) throw std::logic_error(fmt::format("field store: '{}' is derived, it has no storage", e.spec.name));
+    e.column->rebind(storage);
+    e.values = storage;
+}
 
 void* FieldStore::lookup(const std::string& name, const std::type_info& type, const char* kind, int* id) {
     const auto found = find(name);
@@ -247,7 +278,15 @@ std::size_t FieldStore::entries(int id) const {
     return e.column ? e.column->size() : 0;
 }
 
+void FieldStore::requireAlignedParcels() const {
+    for (const Entry& e : fields_)
+        if (e.column && e.spec.location == Location::Parcel && e.column->size() != parcelCount_)
+            throw std::logic_error(fmt::format("field store: the parcel column '{}' holds {} entries for {} parcels (grown "
+                                               "or shrunk outside the parcel table)", e.spec.name, e.column->size(), parcelCount_));
+}
+
 std::size_t FieldStore::appendParcels(std::size_t count) {
+    requireAlignedParcels();
     const std::size_t first = parcelCount_;
     for (Entry& e : fields_)
         if (e.column && e.spec.location == Location::Parcel) e.column->appendDefault(count);
@@ -263,6 +302,7 @@ void FieldStore::reserveParcels(std::size_t count) {
 void FieldStore::compactParcels(const std::vector<char>& keep) {
     if (keep.size() != parcelCount_)
         throw std::logic_error(fmt::format("field store: a removal mask of {} entries for {} parcels", keep.size(), parcelCount_));
+    requireAlignedParcels();
     for (const auto& hook : removalHooks_) hook(keep);
     std::size_t kept = 0;
     for (const char k : keep) kept += k ? 1 : 0;
@@ -275,6 +315,7 @@ void FieldStore::compactParcels(const std::vector<char>& keep) {
 void FieldStore::permuteParcels(const std::vector<std::size_t>& order) {
     if (order.size() != parcelCount_)
         throw std::logic_error(fmt::format("field store: an order of {} entries for {} parcels", order.size(), parcelCount_));
+    requireAlignedParcels();
     for (Entry& e : fields_)
         if (e.column && e.spec.location == Location::Parcel) e.column->permute(order);
     ++parcelOrderVersion_;
@@ -350,7 +391,10 @@ void FieldStore::loadCheckpoint(std::istream& in) {
         Entry& e = fields_[*id];
         if (type != e.column->typeName())
             throw std::runtime_error(fmt::format("field '{}' is {} in the checkpoint, {} here", name, type, e.column->typeName()));
-        const std::size_t entries = e.spec.location == Location::Parcel ? parcels : e.column->size();
+        // Parcel fields have the saved parcel count, contact-pair and global ones the saved length (the owner
+        // checks it against its own state), mesh fields the mesh's.
+        const bool sized = e.spec.location == Location::ContactPair || e.spec.location == Location::Global;
+        const std::size_t entries = e.spec.location == Location::Parcel ? parcels : sized ? detail::kAnyCount : e.column->size();
         e.column->load(in, entries, name);
     }
     for (const Entry* e : expected)
@@ -393,7 +437,7 @@ std::string FieldStore::describe() const {
         if (e.spec.location == Location::Cell && e.spec.stencil != Stencil::OwnCell) flag(std::string("read over ") + stencilName(e.spec.stencil));
         if (e.spec.writesNeighbours) flag("writes neighbours' cells");
         if (!e.column) flag("computed for output");
-        out << fmt::format("  {:<34} {:<20} {:<13} {:<12} {:>9} entries {:>12} B", e.spec.name, e.spec.owner,
+        out << fmt::format("  {:<34} {:<23} {:<13} {:<18} {:>9} entries {:>12} B", e.spec.name, e.spec.owner,
                            locationName(e.spec.location), typeName(id), entries(id), bytes(id));
         if (!e.spec.unit.empty()) out << "  [" << e.spec.unit << "]";
         if (!flags.empty()) out << "  " << flags;

@@ -72,6 +72,7 @@ struct ColumnBase {
     // The values as doubles (components per element) or as 64-bit integers, for output.
     virtual std::span<const double> real(std::vector<double>& buffer) const = 0;
     virtual std::span<const std::int64_t> integers(std::vector<std::int64_t>& buffer) const = 0;
+    virtual void rebind(void* storage) = 0;   // an adopted field's owner moved its storage
 };
 
 template <class T> struct ElementTraits;
@@ -153,6 +154,14 @@ public:
     // std::logic_error on a second field of the same name.
     template <class T>
     Field<T> declare(FieldSpec spec, std::size_t size = 0, T initial = T{});
+    // Declares a field whose storage its owner keeps as a member (the owner's inner loops then see no
+    // indirection): the store moves, saves and reports it like its own. A parcel column is brought to one
+    // `initial` per parcel. The owner must outlive the store's use of it, and call rebind when it moves it.
+    template <class T>
+    Field<T> adopt(FieldSpec spec, std::vector<T>& column, T initial = T{});
+    template <class T>
+    Value<T> adoptValue(FieldSpec spec, T& object);
+    void rebind(int id, void* storage);
     // Declares a field held as one object (CellScalars or CellVectors of `initial`'s size); not at Parcel.
     template <class T>
     Value<T> declareValue(FieldSpec spec, T initial);
@@ -187,6 +196,8 @@ public:
     // New index k holds old parcel order[k].
     void permuteParcels(const std::vector<std::size_t>& order);
     // Called with the mask before parcels are removed (an effect handing on what a leaving parcel carried).
+    // Hooks and derived fields refer to their owners: a store must not outlive the subsystems that declared
+    // fields in it (a run's store is destroyed after them, SimulationState).
     void onParcelRemoval(std::function<void(const std::vector<char>& keep)> hook) { removalHooks_.push_back(std::move(hook)); }
     // Increases whenever parcels are removed or reordered: state indexed by parcel compares it to know
     // that its indices are stale.
@@ -229,11 +240,16 @@ private:
         std::function<std::span<const double>()> fill;
     };
     int add(Entry entry);
+    void requireAlignedParcels() const;   // std::logic_error naming a parcel column of another length
     void* valuesOf(int id) { return fields_[id].values; }
     template <class T>
     std::unique_ptr<detail::ColumnBase> makeColumn(std::size_t size, T initial, void** values);
     template <class T>
     std::unique_ptr<detail::ColumnBase> makeObject(T initial, void** value);
+    template <class T>
+    std::unique_ptr<detail::ColumnBase> adoptColumn(std::vector<T>& external, T initial);
+    template <class T>
+    std::unique_ptr<detail::ColumnBase> adoptObject(T& external);
     void* lookup(const std::string& name, const std::type_info& type, const char* kind, int* id);
 
     std::vector<Entry> fields_;
@@ -279,6 +295,31 @@ Field<T> FieldStore::declare(FieldSpec spec, std::size_t size, T initial) {
     auto* values = static_cast<std::vector<T>*>(entry.values);
     const int id = add(std::move(entry));
     return Field<T>(this, id, values);
+}
+
+template <class T>
+Field<T> FieldStore::adopt(FieldSpec spec, std::vector<T>& column, T initial) {
+    static_assert(detail::ElementTraits<T>::components > 0, "unsupported field element type");
+    if (spec.location == Location::Parcel) column.resize(parcelCount_, initial);
+    Entry entry;
+    entry.spec = std::move(spec);
+    entry.type = &typeid(std::vector<T>);
+    entry.column = adoptColumn<T>(column, initial);
+    entry.values = &column;
+    const int id = add(std::move(entry));
+    return Field<T>(this, id, &column);
+}
+
+template <class T>
+Value<T> FieldStore::adoptValue(FieldSpec spec, T& object) {
+    if (spec.location == Location::Parcel) throw std::logic_error("field store: a parcel field is a column, not an object: " + spec.name);
+    Entry entry;
+    entry.spec = std::move(spec);
+    entry.type = &typeid(T);
+    entry.column = adoptObject<T>(object);
+    entry.values = &object;
+    const int id = add(std::move(entry));
+    return Value<T>(this, id, &object);
 }
 
 template <class T>

@@ -70,7 +70,9 @@ Simulation::Simulation(const CaseParams& params, std::shared_ptr<const mesh::Mes
     state_.checkpointSections.push_back({"fields", [fields](std::ostream& out) { fields->saveCheckpoint(out); },
                                          [fields](std::istream& in) { fields->loadCheckpoint(in); }});
     graph_ = StepGraph::build(scene_, params_, state_);
-    // Output views of the declared parcel fields, after any an effect listed by hand.
+    // Output views of the declared cell and parcel fields, after any an effect listed by hand.
+    for (FieldStore::OutputView& view : state_.fields.outputViews(Location::Cell))
+        state_.cellFields.push_back({view.name, view.components, std::move(view.real), std::move(view.integer)});
     for (FieldStore::OutputView& view : state_.fields.outputViews(Location::Parcel))
         state_.parcelFields.push_back({view.name, view.components, std::move(view.real), std::move(view.integer)});
     stepping_ = chooseTimeStepping(params_, state_.demDt);

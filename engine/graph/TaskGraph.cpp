@@ -25,6 +25,7 @@ struct TaskGraph::Flow {
     std::exception_ptr error;
 
     std::vector<TaskAccess> access;   // by task, when built with a store
+    const FieldStore* fields = nullptr;   // the store the graph was built with (names in describe())
     FieldStore* store = nullptr;      // set in a checking run: the store told which task runs
 
     // Runs one task (unless an earlier one failed), records the first exception and the wall time.
@@ -139,6 +140,7 @@ TaskGraph TaskGraph::build(std::vector<Task> tasks, const std::vector<std::strin
             mark(task.writes, TaskAccess::Write);
             flow.access.push_back(std::move(access));
         }
+        flow.fields = store;
         if (store->checking()) flow.store = store;
     }
     flow.seconds.assign(n, 0.0);
@@ -185,7 +187,12 @@ std::string TaskGraph::describe() const {
         auto list = [&](const char* label, const std::vector<std::string>& fields) {
             if (fields.empty()) return;
             out << "      " << label << ":";
-            for (const auto& f : fields) out << " " << f;
+            for (const auto& f : fields) {
+                out << " " << f;
+                // A field of the store says where it lives; the other names are stages that only order tasks.
+                if (const auto id = flow_->fields ? flow_->fields->find(f) : std::nullopt)
+                    out << " (" << locationName(flow_->fields->spec(*id).location) << ")";
+            }
             out << "\n";
         };
         list("reads", task.reads);

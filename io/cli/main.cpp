@@ -22,6 +22,7 @@
 #include "io/Config.hpp"
 #include "io/FieldReport.hpp"
 #include "io/Probes.hpp"
+#include "io/RunReport.hpp"
 #include "io/RunResults.hpp"
 #include "io/MeshReport.hpp"
 #include "io/Study.hpp"
@@ -95,6 +96,7 @@ void printCheck(const CaseParams& params, const graph::Simulation& simulation) {
 } // namespace
 
 int main(int argc, char** argv) {
+    io::startResidentBytes();   // the baseline of the memory report: before any case is built
     CLI::App app{"cgdem: CFD coupled with coarse-grained DEM for gas-solid fluidized beds"};
     app.require_subcommand(1);
     app.set_version_flag("--version", "cgdem 0.1.0");

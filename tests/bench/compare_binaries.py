@@ -43,6 +43,7 @@ def main():
     parser.add_argument("--before", required=True)
     parser.add_argument("--after", required=True)
     parser.add_argument("--runs", type=int, default=5)
+    parser.add_argument("--samples", action="store_true", help="print every run's figure too")
     parser.add_argument("args", nargs="*")
     a = parser.parse_args()
     samples = {"before": {}, "after": {}}
@@ -64,6 +65,8 @@ def main():
         # Speed-up > 1 means the after build is faster, whatever the figure's direction.
         speedup = ratio if better[key] else 1.0 / ratio
         print(f"{key:<52} {mb:>12.4g} {mf:>12.4g} {ratio:>13.4f}  (after {100 * (speedup - 1):+.1f} % speed)")
+        if a.samples:
+            print(f"    before: {' '.join(f'{v:.4g}' for v in b)}\n    after:  {' '.join(f'{v:.4g}' for v in f)}")
 
 
 if __name__ == "__main__":

@@ -95,6 +95,37 @@ TEST(DemRestart, ContinuesBitwiseIdentically) {
     EXPECT_TRUE(readWholeFile(a.lastCheckpoint) == readWholeFile(second.lastCheckpoint)) << "the final checkpoints differ";
 }
 
+// Parcels leaving through an outlet in the very step a checkpoint ends empty the DEM's near-wall list while
+// the wall contacts still hold the slots of the last wall pass: the restart must take that state (it was
+// refused, "walls.near_ids holds N entries, expected 0") and continue bitwise.
+TEST(DemRestart, ContinuesAfterParcelsLeftInTheCheckpointStep) {
+    const fs::path folder = cgdem::test::testFolder() / "exits";
+    fs::create_directories(folder);
+    std::ofstream(folder / "case.toml")
+        << "[mesh]\nfile = \"" << CGDEM_SOURCE_DIR << "/cases/demo/demo.geo\"\nsize = 0.025\nelements = \"hex\"\n\n"
+        << "[boundary.inlet]\ntype = \"pressure_outlet\"\n\n[boundary.outlet]\ntype = \"wall\"\n\n[boundary.walls]\ntype = \"wall\"\n\n"
+        << "[particles]\ndensity = 2500\ndiameter = 0.004\ncount = 600\ncount_of = \"parcels\"\n"
+        << "fill = \"box [0.002,0.002,0.002] [0.048,0.048,0.05]\"\nrestitution = 0.5\n\n"
+        << "[time]\nend = 0.1\n\n[output]\nvtk_interval = 0.05\n";
+    const fs::path whole = folder / "whole", split = folder / "split";
+    fs::remove_all(whole);
+    fs::remove_all(split);
+    const io::RunResult a = run(folder, whole, 0.1);
+    const io::RunResult first = run(folder, split, 0.05);
+    ASSERT_FALSE(first.lastCheckpoint.empty());
+    const auto atHalf = io::SummaryJson::read(split / "summary.json");
+    const long exitedAtHalf = atHalf.at("conservation.parcels_exited").get<long>();
+    ASSERT_GT(exitedAtHalf, 0) << "the bed must be draining through the floor at the checkpoint";
+    const io::RunResult second = run(folder, split, 0.1, first.lastCheckpoint);
+    EXPECT_EQ(second.restartStep, first.steps);
+    const auto sWhole = io::SummaryJson::read(whole / "summary.json"), sSplit = io::SummaryJson::read(split / "summary.json");
+    EXPECT_GT(sWhole.at("conservation.parcels_exited").get<long>(), exitedAtHalf);
+    for (const char* key : {"conservation", "parcels"})
+        EXPECT_EQ(sWhole.document().at(key), sSplit.document().at(key)) << key;
+    EXPECT_TRUE(readWholeFile(whole / "parcels_000002.vtp") == readWholeFile(split / "parcels_000002.vtp"))
+        << "the last snapshot differs after the restart";
+}
+
 TEST(DemRestart, CheckpointCarriesContactHistory) {
     // The state at the checkpoint has what the section must carry: tangential and rolling springs between
     // parcels and at walls. Restoring it into a fresh state and saving again gives the same bytes.
