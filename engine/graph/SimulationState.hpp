@@ -35,8 +35,10 @@ struct SimulationState {
     // the number of sub-steps per coupling step from it.
     std::optional<double> demDt;
 
-    // What subsystems publish for output, so writers need no physics types. A field has either real or
-    // integer values: nCells x components (cell fields) or nParcels x components (parcel fields).
+    // What the writers, probes and results read, so they need no physics types: the views of every field of
+    // `fields` with a VTK name (appended by Simulation once the graph is built; the turbulence model's
+    // arrays are still listed here by hand). A field has either real or integer values: nCells x components
+    // (cell fields) or nParcels x components (parcel fields).
     struct OutputField {
         std::string name;
         int components = 1;
