@@ -20,6 +20,10 @@ mesh::Mesh loadMeshFile(const std::filesystem::path& file, double size, const st
     return mesh::buildMesh(mesh::renumberCells(raw, mesh::reverseCuthillMcKee(first)));
 }
 
+mesh::Mesh loadMeshFile(const std::filesystem::path& file, double size, MeshElements elements, bool renumber) {
+    return loadMeshFile(file, size, std::string(nameOf(elements)), renumber);
+}
+
 std::shared_ptr<const mesh::Mesh> loadCaseMesh(const CaseParams& params) {
     const std::filesystem::path file = params.mesh.file.is_absolute() ? params.mesh.file : params.caseDir / params.mesh.file;
     auto result = std::make_shared<mesh::Mesh>(loadMeshFile(file, params.mesh.size, params.mesh.elements, params.mesh.renumber));

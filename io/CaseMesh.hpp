@@ -11,7 +11,9 @@ namespace cgdem::io {
 
 std::shared_ptr<const mesh::Mesh> loadCaseMesh(const CaseParams& params);
 
-// Reads a mesh file (.msh or .geo) without a case, for `cgdem mesh FILE`.
+// Reads a mesh file (.msh or .geo) without a case, for `cgdem mesh FILE`. elements: the [mesh] choice, or the
+// gmsh reader's own name of it (mesh/GmshReader.hpp, which refuses others).
+mesh::Mesh loadMeshFile(const std::filesystem::path& file, double size, MeshElements elements, bool renumber);
 mesh::Mesh loadMeshFile(const std::filesystem::path& file, double size, const std::string& elements, bool renumber);
 
 } // namespace cgdem::io

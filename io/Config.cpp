@@ -172,6 +172,16 @@ public:
             return *value;
         }
     }
+    // An enum choice: the schema has checked the name against the same table (engine/graph/CaseParams.hpp).
+    template <NamedChoice E>
+    E takeChoice(const std::string& name) {
+        const std::string text = take<std::string>(name);
+        const std::optional<E> value = choiceOf<E>(text);
+        if (!value) throw std::logic_error("config reader: " + dotted(name) + " = \"" + text + "\" is not in its name table");
+        return *value;
+    }
+    // A registered model's name: the schema has checked it against the registry's names.
+    std::string takeModel(const std::string& name) { return take<std::string>(name); }
     void expectAllTaken() const {
         for (const auto& [name, value] : values_)
             if (!taken_.count(name)) throw std::logic_error("config reader: " + dotted(name) + " is never read");
@@ -420,7 +430,7 @@ MeshParams readMesh(Section& section) {
     MeshParams mesh;
     mesh.file = section.take<std::string>("file");
     mesh.size = section.take<double>("size");
-    mesh.elements = section.take<std::string>("elements");
+    mesh.elements = section.takeChoice<MeshElements>("elements");
     mesh.renumber = section.take<bool>("renumber");
     section.expectAllTaken();
     if (mesh.file.extension() == ".msh")
@@ -434,7 +444,7 @@ MeshParams readMesh(Section& section) {
 BoundaryParams readBoundary(Section& section, bool hasParticles) {
     BoundaryParams boundary;
     boundary.name = section.path().substr(section.path().find('.') + 1);
-    boundary.type = section.take<std::string>("type");
+    boundary.type = section.takeChoice<BoundaryType>("type");
     if (auto velocity = section.takeOptional<Vector3>("velocity")) boundary.velocity = *velocity;
     boundary.normalVelocity = section.takeOptional<double>("normal_velocity");
     boundary.massFlow = section.takeOptional<double>("mass_flow");
@@ -451,7 +461,7 @@ BoundaryParams readBoundary(Section& section, bool hasParticles) {
                 fail(section.whereKey(wallKey), fmt::format("{}: a parcel-wall contact property, but the case has no "
                                                             "[particles] section", section.dotted(wallKey)));
     section.expectAllTaken();
-    if (boundary.type == "velocity_inlet" && boundary.velocity.has_value() == boundary.normalVelocity.has_value())
+    if (boundary.type == BoundaryType::VelocityInlet && boundary.velocity.has_value() == boundary.normalVelocity.has_value())
         fail(section.where(), fmt::format("[{}] of type velocity_inlet needs exactly one of 'velocity' (vector) or "
                                           "'normal_velocity' (speed into the domain) [m/s]", section.path()));
     return boundary;
@@ -463,16 +473,16 @@ GasParams readGas(Section& section) {
     gas.viscosity = section.take<double>("viscosity");
     gas.dt = section.take<double>("dt");
     gas.forceDt = section.take<bool>("force_dt");
-    gas.turbulence = section.take<std::string>("turbulence");
+    gas.turbulence = section.takeChoice<TurbulenceModel>("turbulence");
     gas.turbulenceIntensity = section.take<double>("turbulence_intensity");
     gas.turbulenceLengthScale = section.take<double>("turbulence_length_scale");
-    gas.momentumModel = section.take<std::string>("momentum_model");
+    gas.momentumModel = section.takeChoice<MomentumModel>("momentum_model");
     gas.voidage = section.take<double>("voidage");
-    gas.convection = section.take<std::string>("convection");
-    gas.gradient = section.take<std::string>("gradient");
-    gas.velocityUpdate = section.take<std::string>("velocity_update");
-    gas.timeScheme = section.take<std::string>("time_scheme");
-    gas.momentumPredictor = section.take<std::string>("momentum_predictor");
+    gas.convection = section.takeChoice<ConvectionScheme>("convection");
+    gas.gradient = section.takeChoice<GradientChoice>("gradient");
+    gas.velocityUpdate = section.takeChoice<VelocityUpdate>("velocity_update");
+    gas.timeScheme = section.takeChoice<TimeScheme>("time_scheme");
+    gas.momentumPredictor = section.takeChoice<MomentumPredictor>("momentum_predictor");
     gas.correctors = static_cast<int>(section.take<long long>("correctors"));
     gas.outerCorrectors = static_cast<int>(section.take<long long>("outer_correctors"));
     gas.nonOrthogonalCorrectors = static_cast<int>(section.take<long long>("non_orthogonal_correctors"));
@@ -480,7 +490,7 @@ GasParams readGas(Section& section) {
     gas.pressureRelaxation = section.take<double>("pressure_relaxation");
     gas.pressureTolerance = section.take<double>("pressure_tolerance");
     gas.pressureReduction = section.take<double>("pressure_reduction");
-    gas.pressurePreconditioner = section.take<std::string>("pressure_preconditioner");
+    gas.pressurePreconditioner = section.takeChoice<PressurePreconditioner>("pressure_preconditioner");
     section.expectAllTaken();
     return gas;
 }
@@ -489,24 +499,24 @@ ParticleParams readParticles(Section& section, std::vector<Section>& classSectio
     ParticleParams particles;
     particles.density = section.take<double>("density");
     particles.diameter = section.takeOptional<double>("diameter").value_or(0.0);
-    particles.sizeDistribution = section.take<std::string>("size_distribution");
-    particles.diameterIs = section.take<std::string>("diameter_is");
-    particles.distributionBasis = section.take<std::string>("distribution_basis");
+    particles.sizeDistribution = section.takeChoice<SizeDistributionKind>("size_distribution");
+    particles.diameterIs = section.takeChoice<CharacteristicDiameter>("diameter_is");
+    particles.distributionBasis = section.takeChoice<DistributionBasis>("distribution_basis");
     particles.geometricStd = section.takeOptional<double>("geometric_std").value_or(0.0);
     particles.sizeCutoff = section.take<double>("size_cutoff");
     particles.count = section.take<long long>("count");
-    particles.countOf = section.take<std::string>("count_of");
+    particles.countOf = section.takeChoice<CountOf>("count_of");
     particles.fill = section.take<std::string>("fill");
     particles.fillWhere = section.whereKey("fill");
-    particles.fillPattern = section.take<std::string>("fill_pattern");
+    particles.fillPattern = section.takeChoice<FillPattern>("fill_pattern");
     particles.fillSolidsFraction = section.take<double>("fill_solids_fraction");
-    particles.contact = section.take<std::string>("contact");
+    particles.contact = section.takeModel("contact");
     particles.youngsModulus = section.take<double>("youngs_modulus");
     particles.poissonRatio = section.take<double>("poisson_ratio");
     particles.restitution = section.take<double>("restitution");
     particles.friction = section.take<double>("friction");
     particles.rollingFriction = section.take<double>("rolling_friction");
-    particles.rollingModel = section.take<std::string>("rolling_model");
+    particles.rollingModel = section.takeModel("rolling_model");
     particles.rollingDamping = section.take<double>("rolling_damping");
     particles.rotation = section.take<bool>("rotation");
     particles.characteristicVelocity = section.takeOptional<double>("characteristic_velocity").value_or(0.0);
@@ -525,7 +535,7 @@ ParticleParams readParticles(Section& section, std::vector<Section>& classSectio
                                                              "each class once", entry.path(), sizeClass.diameter));
         particles.sizeClasses.push_back(sizeClass);
     }
-    if (particles.sizeDistribution == "classes") {
+    if (particles.sizeDistribution == SizeDistributionKind::Classes) {
         if (particles.sizeClasses.empty())
             fail(section.whereKey("size_distribution"),
                  "particles.size_distribution = \"classes\" needs [[particles.size_class]] entries (diameter, fraction)");
@@ -534,7 +544,7 @@ ParticleParams readParticles(Section& section, std::vector<Section>& classSectio
         if (std::abs(total - 1.0) > 1e-6)
             fail(classSections.front().whereKey("fraction"),
                  fmt::format("[[particles.size_class]]: the {} fractions of the {} classes sum to {:.9g}, expected 1",
-                             particles.distributionBasis, particles.sizeClasses.size(), total));
+                             nameOf(particles.distributionBasis), particles.sizeClasses.size(), total));
         particles.diameter = dem::SizeDistribution::fromParams(particles).sauterDiameter();   // the table's d32
     }
     return particles;
@@ -543,15 +553,16 @@ ParticleParams readParticles(Section& section, std::vector<Section>& classSectio
 CoarseGrainingParams readCoarseGraining(Section& section, const std::optional<ParticleParams>& particles) {
     CoarseGrainingParams coarse;
     coarse.scaleFactor = section.take<double>("scale_factor");
-    coarse.contactScaling = section.take<std::string>("contact_scaling");
-    coarse.timeStepBasis = section.take<std::string>("time_step_basis");
+    coarse.contactScaling = section.takeChoice<ContactScaling>("contact_scaling");
+    coarse.timeStepBasis = section.takeChoice<TimeStepBasis>("time_step_basis");
     coarse.parcelVoidage = section.takeOptional<double>("parcel_voidage").value_or(0.0);
-    coarse.propertyScaling = section.take<std::string>("property_scaling");
+    coarse.propertyScaling = section.takeChoice<PropertyScaling>("property_scaling");
     section.expectAllTaken();
     if (section.anyGiven() && !particles)
         fail(section.where(), "[coarse_graining] needs a [particles] section to coarse-grain");
     // Lu & Benyahia: e_CG = sqrt(1 + (e0^2 - 1) l (1 - eps_C)^(1/3)) exists only for a positive argument.
-    if (particles && coarse.contactScaling.rfind("restitution", 0) == 0) {
+    if (particles && (coarse.contactScaling == ContactScaling::Restitution ||
+                      coarse.contactScaling == ContactScaling::RestitutionL3)) {
         const double e0 = particles->restitution;
         const double argument = 1.0 + (e0 * e0 - 1.0) * coarse.scaleFactor * std::cbrt(1.0 - coarse.parcelVoidage);
         if (argument <= 0.0)
@@ -579,13 +590,14 @@ EmmsBandParams readEmmsBand(Section& section) {
 
 CouplingParams readCoupling(Section& section, std::vector<Section>& bandSections, bool gasAndParticles) {
     CouplingParams coupling;
-    coupling.drag = section.take<std::string>("drag");
-    coupling.dragCorrection = section.take<std::string>("drag_correction");
-    coupling.voidage = section.take<std::string>("voidage");
-    coupling.smoothing = section.take<std::string>("smoothing");
-    coupling.gasVelocityAtParcel = section.take<std::string>("gas_velocity_at_parcel");
-    coupling.voidageRate = section.take<std::string>("voidage_rate");
-    coupling.scheme = section.take<std::string>("scheme");
+    coupling.drag = section.takeModel("drag");
+    if (std::string correction = section.takeModel("drag_correction"); correction != kNoDragCorrection)
+        coupling.dragCorrection = std::move(correction);
+    coupling.voidage = section.takeChoice<VoidageModel>("voidage");
+    coupling.smoothing = section.takeChoice<VoidageSmoothing>("smoothing");
+    coupling.gasVelocityAtParcel = section.takeChoice<GasVelocityAtParcel>("gas_velocity_at_parcel");
+    coupling.voidageRate = section.takeChoice<VoidageRate>("voidage_rate");
+    coupling.scheme = section.takeChoice<CouplingScheme>("scheme");
     coupling.clusterSize = section.take<double>("cluster_size");
     coupling.clusterCells = static_cast<int>(section.take<long long>("cluster_cells"));
     coupling.bandwidth = section.takeOptional<double>("bandwidth").value_or(0.0);
@@ -630,7 +642,7 @@ OutputParams readOutput(Section& section, std::vector<Section>& probeSections, s
     output.probeInterval = section.take<double>("probe_interval");
     output.checkpointInterval = section.take<double>("checkpoint_interval");
     output.profileBins = static_cast<int>(section.take<long long>("profile_bins"));
-    output.vtkEncoding = section.take<std::string>("vtk_encoding") == "appended" ? VtkEncoding::Appended : VtkEncoding::Inline;
+    output.vtkEncoding = section.takeChoice<VtkEncoding>("vtk_encoding");
     section.expectAllTaken();
     if (output.statisticsFrom >= time.end)
         fail(section.whereKey("statistics_from"),
@@ -723,14 +735,20 @@ toml::table parseText(const std::string& text, const std::string& display) {
 
 using Values = std::map<std::string, ConfigValue>;
 
+// An enum choice as the config writes it (the name table of engine/graph/CaseParams.hpp).
+template <NamedChoice E>
+ConfigValue named(E value) {
+    return std::string(nameOf(value));
+}
+
 Values meshValues(const MeshParams& mesh) {
     // size and elements apply to .geo files only; the reader refuses them for a .msh.
     if (mesh.file.extension() == ".msh") return {{"file", mesh.file.generic_string()}, {"renumber", mesh.renumber}};
-    return {{"file", mesh.file.generic_string()}, {"size", mesh.size}, {"elements", mesh.elements}, {"renumber", mesh.renumber}};
+    return {{"file", mesh.file.generic_string()}, {"size", mesh.size}, {"elements", named(mesh.elements)}, {"renumber", mesh.renumber}};
 }
 
 Values boundaryValues(const BoundaryParams& boundary) {
-    Values values{{"type", boundary.type}, {"pressure", boundary.pressure}};
+    Values values{{"type", named(boundary.type)}, {"pressure", boundary.pressure}};
     if (boundary.velocity) values["velocity"] = *boundary.velocity;
     if (boundary.normalVelocity) values["normal_velocity"] = *boundary.normalVelocity;
     if (boundary.massFlow) values["mass_flow"] = *boundary.massFlow;
@@ -744,25 +762,26 @@ Values boundaryValues(const BoundaryParams& boundary) {
 
 Values gasValues(const GasParams& gas) {
     return {{"density", gas.density}, {"viscosity", gas.viscosity}, {"dt", gas.dt}, {"force_dt", gas.forceDt},
-            {"turbulence", gas.turbulence},
+            {"turbulence", named(gas.turbulence)},
             {"turbulence_intensity", gas.turbulenceIntensity}, {"turbulence_length_scale", gas.turbulenceLengthScale},
-            {"momentum_model", gas.momentumModel}, {"voidage", gas.voidage},
-            {"convection", gas.convection}, {"gradient", gas.gradient},
-            {"velocity_update", gas.velocityUpdate}, {"time_scheme", gas.timeScheme}, {"momentum_predictor", gas.momentumPredictor},
+            {"momentum_model", named(gas.momentumModel)}, {"voidage", gas.voidage},
+            {"convection", named(gas.convection)}, {"gradient", named(gas.gradient)},
+            {"velocity_update", named(gas.velocityUpdate)}, {"time_scheme", named(gas.timeScheme)},
+            {"momentum_predictor", named(gas.momentumPredictor)},
             {"correctors", static_cast<long long>(gas.correctors)},
             {"outer_correctors", static_cast<long long>(gas.outerCorrectors)},
             {"non_orthogonal_correctors", static_cast<long long>(gas.nonOrthogonalCorrectors)},
             {"velocity_relaxation", gas.velocityRelaxation}, {"pressure_relaxation", gas.pressureRelaxation},
             {"pressure_tolerance", gas.pressureTolerance}, {"pressure_reduction", gas.pressureReduction},
-            {"pressure_preconditioner", gas.pressurePreconditioner}};
+            {"pressure_preconditioner", named(gas.pressurePreconditioner)}};
 }
 
 Values particleValues(const ParticleParams& particles) {
     return {{"density", particles.density}, {"diameter", particles.diameter},
-            {"size_distribution", particles.sizeDistribution}, {"diameter_is", particles.diameterIs},
-            {"distribution_basis", particles.distributionBasis}, {"geometric_std", particles.geometricStd},
+            {"size_distribution", named(particles.sizeDistribution)}, {"diameter_is", named(particles.diameterIs)},
+            {"distribution_basis", named(particles.distributionBasis)}, {"geometric_std", particles.geometricStd},
             {"size_cutoff", particles.sizeCutoff}, {"count", particles.count},
-            {"count_of", particles.countOf}, {"fill", particles.fill}, {"fill_pattern", particles.fillPattern},
+            {"count_of", named(particles.countOf)}, {"fill", particles.fill}, {"fill_pattern", named(particles.fillPattern)},
             {"fill_solids_fraction", particles.fillSolidsFraction}, {"contact", particles.contact},
             {"youngs_modulus", particles.youngsModulus}, {"poisson_ratio", particles.poissonRatio},
             {"restitution", particles.restitution}, {"friction", particles.friction},
@@ -773,15 +792,17 @@ Values particleValues(const ParticleParams& particles) {
 }
 
 Values coarseGrainingValues(const CoarseGrainingParams& coarse) {
-    return {{"scale_factor", coarse.scaleFactor}, {"contact_scaling", coarse.contactScaling},
-            {"time_step_basis", coarse.timeStepBasis}, {"parcel_voidage", coarse.parcelVoidage},
-            {"property_scaling", coarse.propertyScaling}};
+    return {{"scale_factor", coarse.scaleFactor}, {"contact_scaling", named(coarse.contactScaling)},
+            {"time_step_basis", named(coarse.timeStepBasis)}, {"parcel_voidage", coarse.parcelVoidage},
+            {"property_scaling", named(coarse.propertyScaling)}};
 }
 
 Values couplingValues(const CouplingParams& coupling) {
-    Values values{{"drag", coupling.drag}, {"drag_correction", coupling.dragCorrection}, {"voidage", coupling.voidage},
-                  {"smoothing", coupling.smoothing}, {"gas_velocity_at_parcel", coupling.gasVelocityAtParcel},
-                  {"voidage_rate", coupling.voidageRate}, {"scheme", coupling.scheme},
+    Values values{{"drag", coupling.drag},
+                  {"drag_correction", coupling.dragCorrection.value_or(kNoDragCorrection)},
+                  {"voidage", named(coupling.voidage)}, {"smoothing", named(coupling.smoothing)},
+                  {"gas_velocity_at_parcel", named(coupling.gasVelocityAtParcel)},
+                  {"voidage_rate", named(coupling.voidageRate)}, {"scheme", named(coupling.scheme)},
                   {"cluster_size", coupling.clusterSize}, {"bandwidth", coupling.bandwidth},
                   {"min_voidage", coupling.minVoidage}, {"emms_scale", coupling.emmsScale}};
     // cluster_cells only counts when no cluster_size is given; the reader refuses both together.
@@ -800,7 +821,7 @@ Values outputValues(const OutputParams& output) {
     return {{"vtk_interval", output.vtkInterval}, {"statistics_from", output.statisticsFrom},
             {"probe_interval", output.probeInterval}, {"checkpoint_interval", output.checkpointInterval},
             {"profile_bins", static_cast<long long>(output.profileBins)},
-            {"vtk_encoding", std::string(output.vtkEncoding == VtkEncoding::Appended ? "appended" : "inline")}};
+            {"vtk_encoding", named(output.vtkEncoding)}};
 }
 
 // TOML text of one value. Floats are written in their shortest round-trip form (toml++'s own writer
@@ -895,7 +916,7 @@ CaseParams loadConfig(const std::filesystem::path& caseOrToml, const std::vector
     auto sizeClasses = takeArray(resolved, "particles.size_class");
     if (hasParticles) params.particles = readParticles(particleSection, sizeClasses);
     params.coarseGraining = readCoarseGraining(resolved.tables.at("coarse_graining"), params.particles);
-    if (params.coarseGraining.propertyScaling == "pi" && !hasGas)
+    if (params.coarseGraining.propertyScaling == PropertyScaling::Pi && !hasGas)
         fail(resolved.tables.at("coarse_graining").whereKey("property_scaling"),
              "coarse_graining.property_scaling = \"pi\" scales the particle density against the gas's and the gas "
              "viscosity; it needs a [gas] section (a pure-DEM run coarse-grains with contact_scaling)");

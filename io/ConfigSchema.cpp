@@ -1,5 +1,10 @@
 #include "io/ConfigSchema.hpp"
 
+#include "engine/coupling/DragLaw.hpp"
+#include "engine/coupling/EmmsCorrection.hpp"
+#include "engine/dem/ContactModel.hpp"
+#include "engine/dem/RollingModel.hpp"
+#include "engine/graph/CaseParams.hpp"
 #include "io/NearestName.hpp"
 
 #include <fmt/format.h>
@@ -33,11 +38,29 @@ Validator oneOf(std::vector<std::string> choices) {
     validator.choices = std::move(choices);
     return validator;
 }
+// The names of an enum choice's table (engine/graph/CaseParams.hpp), in its order.
+template <NamedChoice E>
+Validator oneOf() {
+    return oneOf(choiceNames<E>());
+}
+// The names a model registry holds (engine/dem/ModelRegistry.hpp), sorted, after `extra` (e.g. "none").
+template <class Registry>
+Validator registered(std::vector<std::string> extra = {}) {
+    for (std::string& name : Registry::instance().names()) extra.push_back(std::move(name));
+    return oneOf(std::move(extra));
+}
 
 using config::key;
 using config::required;
 
 Condition when(std::string keyName, std::vector<std::string> values) { return {std::move(keyName), std::move(values)}; }
+// A condition on an enum choice, by its values: whenIs("type", BoundaryType::Wall, ...).
+template <NamedChoice E, std::same_as<E>... More>
+Condition whenIs(std::string keyName, E value, More... more) {
+    return when(std::move(keyName), {std::string(nameOf(value)), std::string(nameOf(more))...});
+}
+template <NamedChoice E>
+ConfigValue defaultOf(E value) { return std::string(nameOf(value)); }
 
 const std::string number = R"([-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?)";
 const std::string point = R"(\[\s*)" + number + R"(\s*,\s*)" + number + R"(\s*,\s*)" + number + R"(\s*\])";
@@ -80,26 +103,26 @@ std::vector<SectionSchema> buildSchema() {
         {required(key("file", VT::String, std::nullopt, textCheck(checkMeshFile, "*.geo or *.msh"), "",
                       "Mesh file, relative to the case folder: .geo (meshed at start-up) or .msh.")),
          key("size", VT::Float, 0.0, nonNegative(), "m", "Target cell size for .geo meshing; 0 = the .geo's own sizes."),
-         key("elements", VT::String, std::string("auto"), oneOf({"auto", "tet", "hex"}), "",
+         key("elements", VT::String, defaultOf(MeshElements::Auto), oneOf<MeshElements>(), "",
              "Element kind for .geo meshing."),
          key("renumber", VT::Boolean, false, {}, "", "Reorder cells for memory locality (RCM on the cell graph).")},
         std::nullopt});
 
-    const std::vector<std::string> boundaryTypes{"velocity_inlet", "mass_flow_inlet", "pressure_outlet", "wall", "slip_wall"};
     // Every boundary but an outlet is solid for parcels and may carry its parcel-wall material.
-    const auto solid = when("type", {"velocity_inlet", "mass_flow_inlet", "wall", "slip_wall"});
+    const auto solid = whenIs("type", BoundaryType::VelocityInlet, BoundaryType::MassFlowInlet, BoundaryType::Wall,
+                              BoundaryType::SlipWall);
     sections.push_back({"boundary", SectionKind::NamedTables, false,
         "[boundary.<group>]: the condition on the mesh's physical surface group <group>.",
-        {required(key("type", VT::String, std::nullopt, oneOf(boundaryTypes), "", "Boundary condition.")),
+        {required(key("type", VT::String, std::nullopt, oneOf<BoundaryType>(), "", "Boundary condition.")),
          key("velocity", VT::Vector3, std::nullopt, {}, "m/s",
              "velocity_inlet: superficial gas velocity vector (give this or normal_velocity).",
-             when("type", {"velocity_inlet"})),
+             whenIs("type", BoundaryType::VelocityInlet)),
          key("normal_velocity", VT::Float, std::nullopt, {}, "m/s",
              "velocity_inlet: superficial velocity into the domain (give this or velocity).",
-             when("type", {"velocity_inlet"})),
+             whenIs("type", BoundaryType::VelocityInlet)),
          required(key("mass_flow", VT::Float, std::nullopt, nonNegative(), "kg/s", "mass_flow_inlet: gas mass flow.",
-                      when("type", {"mass_flow_inlet"}))),
-         key("pressure", VT::Float, 0.0, {}, "Pa", "pressure_outlet: gauge pressure, static on outflow; on backflow the total pressure of the ambient at rest (p + ½ ρ u_n²).", when("type", {"pressure_outlet"})),
+                      whenIs("type", BoundaryType::MassFlowInlet))),
+         key("pressure", VT::Float, 0.0, {}, "Pa", "pressure_outlet: gauge pressure, static on outflow; on backflow the total pressure of the ambient at rest (p + ½ ρ u_n²).", whenIs("type", BoundaryType::PressureOutlet)),
          key("youngs_modulus", VT::Float, std::nullopt, positive(), "Pa",
              "Parcel-wall contact: Young's modulus of the wall material (default: the particles'); "
              "1/Y* = (1 - nu_p^2)/Y_p + (1 - nu_w^2)/Y_w.", solid),
@@ -122,27 +145,27 @@ std::vector<SectionSchema> buildSchema() {
              "cell size) exceeds 1, unless force_dt; a run warns when a cell's Courant number exceeds 2.5 "
              "(README, Plausibility checks)."),
          key("force_dt", VT::Boolean, false, {}, "", "Accept a gas dt whose inlet Courant number exceeds 1."),
-         key("turbulence", VT::String, std::string("laminar"), oneOf({"laminar", "realizable_k_epsilon"}), "",
+         key("turbulence", VT::String, defaultOf(TurbulenceModel::Laminar), oneOf<TurbulenceModel>(), "",
              "Turbulence model: laminar (no turbulence fields), or the realizable k-epsilon model of Shih et al. (1995) in volume-averaged form with standard wall functions (Launder and Spalding 1974) on walls: wall-adjacent cell centres best at 30 < y+ < 200 (below y+ = 11.225 the wall shear is laminar). Adds the k, dissipation and turbulent_viscosity fields."),
          key("turbulence_intensity", VT::Float, 0.05, range(above(0.0), atMost(1.0)), "-",
              "realizable_k_epsilon: turbulence intensity I = u'/|u| at inlets (and outlet backflow): k = 1.5 (I |u|)^2.",
-             when("turbulence", {"realizable_k_epsilon"})),
+             whenIs("turbulence", TurbulenceModel::RealizableKEpsilon)),
          key("turbulence_length_scale", VT::Float, 0.01, positive(), "m",
              "realizable_k_epsilon: turbulence length scale l at inlets, dissipation = 0.09^0.75 k^1.5 / l; about 0.07 times the inlet hydraulic diameter.",
-             when("turbulence", {"realizable_k_epsilon"})),
-         key("momentum_model", VT::String, std::string("A"), oneOf({"A", "B"}), "",
+             whenIs("turbulence", TurbulenceModel::RealizableKEpsilon)),
+         key("momentum_model", VT::String, defaultOf(MomentumModel::A), oneOf<MomentumModel>(), "",
              "Volume-averaged momentum form (A: Zhou et al. 2010, set II, -eps grad p in the gas; B: -grad p)."),
          key("voidage", VT::Float, 1.0, range(above(0.0), atMost(1.0)), "",
              "Prescribed uniform voidage of a gas-only run (porous zone, verification); with [particles] the coupling provides it."),
-         key("convection", VT::String, std::string("van_leer"), oneOf({"upwind", "van_leer"}), "",
+         key("convection", VT::String, defaultOf(ConvectionScheme::VanLeer), oneOf<ConvectionScheme>(), "",
              "Convection scheme: first-order upwind or the second-order van Leer TVD limiter."),
-         key("gradient", VT::String, std::string("auto"), oneOf({"auto", "linear", "quadratic"}), "",
+         key("gradient", VT::String, defaultOf(GradientChoice::Auto), oneOf<GradientChoice>(), "",
              "Cell gradients: linear least squares on the face neighbours, quadratic on the vertex neighbours (second order on tetrahedra and prisms), or auto (quadratic unless every cell is an orthogonal hexahedron)."),
-         key("velocity_update", VT::String, std::string("auto"), oneOf({"auto", "cell_gradient", "face_flux"}), "",
+         key("velocity_update", VT::String, defaultOf(VelocityUpdate::Auto), oneOf<VelocityUpdate>(), "",
              "Pressure part of the cell velocity: from the cell pressure gradient (the Gauss sum of the face pressures, second order on hexahedra, prisms and tetrahedra), or reconstructed from the pressure terms of the conservative face fluxes (robust where the drag coefficient jumps between cells, as at the surface of a dense bed); auto = face_flux with [particles], cell_gradient without."),
-         key("time_scheme", VT::String, std::string("euler"), oneOf({"euler", "bdf2"}), "",
+         key("time_scheme", VT::String, defaultOf(TimeScheme::Euler), oneOf<TimeScheme>(), "",
              "Time discretisation: implicit Euler or second-order backward differences."),
-         key("momentum_predictor", VT::String, std::string("on"), oneOf({"on", "off"}), "",
+         key("momentum_predictor", VT::String, defaultOf(MomentumPredictor::On), oneOf<MomentumPredictor>(), "",
              "Solve the momentum equation before the PISO correctors (on), or start them from the old velocity (off). Off, or outer iterations, where the gas crosses cells much thinner than it moves in a step (Courant number of tens, as in thin prism layers) and PISO diverges."),
          key("correctors", VT::Integer, 2LL, range(atLeast(1.0), atMost(20.0)), "", "PISO pressure correctors per step."),
          key("outer_correctors", VT::Integer, 1LL, range(atLeast(1.0), atMost(1000.0)), "",
@@ -157,52 +180,56 @@ std::vector<SectionSchema> buildSchema() {
              "Relative residual at which the pressure solve stops."),
          key("pressure_reduction", VT::Float, 0.005, range(atLeast(0.0), below(1.0)), "",
              "Residual reduction at which the pressure solves before a step's last one stop (OpenFOAM's relTol): their fluxes are replaced by the next solve's. The last solve goes to pressure_tolerance; 0 solves every one to it. Larger values save little more and let an impulsive start overshoot (12.5 m/s instead of 6.3 at 0.05 in a 5 m/s duct)."),
-         key("pressure_preconditioner", VT::String, std::string("auto"),
-             oneOf({"auto", "jacobi", "incomplete_cholesky", "two_level"}), "",
+         key("pressure_preconditioner", VT::String, defaultOf(PressurePreconditioner::Auto),
+             oneOf<PressurePreconditioner>(), "",
              "Preconditioner of the pressure conjugate gradients: diagonal, block incomplete Cholesky, or the two-level aggregation cycle on METIS clusters; auto = two_level from 100 000 cells, incomplete_cholesky below.")},
         std::nullopt});
 
-    const auto lsd = when("contact", {"linear_spring_dashpot"});
-    const auto logNormal = when("size_distribution", {"log_normal"});
+    // characteristic_velocity: with the contact laws that need one (linear_spring_dashpot).
+    std::vector<std::string> withVelocity;
+    for (const std::string& name : dem::ContactModelRegistry::instance().names())
+        if (dem::makeContactModel(name)->needsCharacteristicVelocity()) withVelocity.push_back(name);
+    const auto lsd = when("contact", withVelocity);
+    const auto logNormal = whenIs("size_distribution", SizeDistributionKind::LogNormal);
     sections.push_back({"particles", SectionKind::Table, false, "Primary particles; absent = no DEM (pure CFD).",
         {key("density", VT::Float, 2500.0, positive(), "kg/m3", "Primary particle density."),
          required(key("diameter", VT::Float, std::nullopt, positive(), "m",
                       "Primary particle diameter d0; with size_distribution = \"log_normal\" its d32 or d50 (diameter_is).",
-                      when("size_distribution", {"monodisperse", "log_normal"}))),
-         key("size_distribution", VT::String, std::string("monodisperse"), oneOf({"monodisperse", "log_normal", "classes"}), "",
+                      whenIs("size_distribution", SizeDistributionKind::Monodisperse, SizeDistributionKind::LogNormal))),
+         key("size_distribution", VT::String, defaultOf(SizeDistributionKind::Monodisperse), oneOf<SizeDistributionKind>(), "",
              "Primary sizes: one diameter, a log-normal truncated at geometric_std^(+-size_cutoff) around its "
              "median, or a table of [[particles.size_class]] (sieve fractions); each parcel holds l^3 primaries of "
              "one size, drawn by number (seeded; size classes are allotted exactly, largest remainder)."),
-         key("diameter_is", VT::String, std::string("d32"), oneOf({"d32", "d50"}), "",
+         key("diameter_is", VT::String, defaultOf(CharacteristicDiameter::D32), oneOf<CharacteristicDiameter>(), "",
              "log_normal: what diameter is: the Sauter mean d32, or the median d50 of distribution_basis.", logNormal),
-         key("distribution_basis", VT::String, std::string("volume"), oneOf({"number", "volume"}), "",
+         key("distribution_basis", VT::String, defaultOf(DistributionBasis::Volume), oneOf<DistributionBasis>(), "",
              "log_normal, classes: whether the distribution (its median and truncation, or the class fractions) is "
              "by number or by volume (mass, as sieves and laser diffraction give it); sigma_g is the same for both.",
-             when("size_distribution", {"log_normal", "classes"})),
+             whenIs("size_distribution", SizeDistributionKind::LogNormal, SizeDistributionKind::Classes)),
          required(key("geometric_std", VT::Float, std::nullopt, range(above(1.0)), "-",
                       "log_normal: geometric standard deviation sigma_g = exp(std of ln d).", logNormal)),
          key("size_cutoff", VT::Float, 3.0, range(above(0.0), atMost(10.0)), "-",
              "log_normal: truncation at sigma_g^(+-size_cutoff) around the median.", logNormal),
          required(key("count", VT::Integer, std::nullopt, range(atLeast(0.0)), "",
                       "Number of primary particles (or parcels, see count_of).")),
-         key("count_of", VT::String, std::string("particles"), oneOf({"particles", "parcels"}), "",
+         key("count_of", VT::String, defaultOf(CountOf::Particles), oneOf<CountOf>(), "",
              "Whether count is primary particles (divided by l^3) or parcels."),
          required(key("fill", VT::String, std::nullopt, textCheck(checkFill, "box [x0,y0,z0] [x1,y1,z1] | below <z>"), "",
                       "Insertion region, coordinates in metres.")),
-         key("fill_pattern", VT::String, std::string("random"), oneOf({"random", "lattice"}), "",
+         key("fill_pattern", VT::String, defaultOf(FillPattern::Random), oneOf<FillPattern>(), "",
              "Placement: random sequential addition (jams near 38 % solids), or a face-centred cubic lattice "
              "filled layer by layer from the bottom of the region up (a dense initial bed, e.g. a settled one)."),
          key("fill_solids_fraction", VT::Float, 0.5, range(above(0.0), atMost(0.74)), "-",
              "lattice: solids volume fraction of the lattice (at most 0.74, touching parcels).",
-             when("fill_pattern", {"lattice"})),
-         key("contact", VT::String, std::string("hertz_mindlin"), oneOf({"hertz_mindlin", "linear_spring_dashpot"}), "",
+             whenIs("fill_pattern", FillPattern::Lattice)),
+         key("contact", VT::String, std::string("hertz_mindlin"), registered<dem::ContactModelRegistry>(), "",
              "Normal contact model."),
          key("youngs_modulus", VT::Float, 1e7, positive(), "Pa", "Young's modulus."),
          key("poisson_ratio", VT::Float, 0.3, range(above(-1.0), below(0.5)), "-", "Poisson ratio."),
          key("restitution", VT::Float, 0.9, range(above(0.0), atMost(1.0)), "-", "Coefficient of restitution."),
          key("friction", VT::Float, 0.3, nonNegative(), "-", "Sliding friction coefficient C_fs."),
          key("rolling_friction", VT::Float, 0.0, nonNegative(), "-", "Rolling friction C_fr; 0 = no rolling resistance."),
-         key("rolling_model", VT::String, std::string("cdt"), oneOf({"cdt", "epsd"}), "",
+         key("rolling_model", VT::String, std::string("cdt"), registered<dem::RollingModelRegistry>(), "",
              "Rolling resistance model (type A constant directional torque, type C elastic-plastic spring-dashpot)."),
          key("rolling_damping", VT::Float, 0.3, range(atLeast(0.0), atMost(1.0)), "-",
              "epsd: viscous damping ratio eta_r of the rolling spring."),
@@ -223,44 +250,43 @@ std::vector<SectionSchema> buildSchema() {
          key("scale_factor", VT::Float, std::nullopt, range(atLeast(1.0)), "-",
              "The class's own coarse-graining l (default coarse_graining.scale_factor): parcels of l d0 holding l^3 "
              "primaries each, e.g. a coarser l for the fines; parcels of different l collide with l* = R*/R0*.")},
-        when("size_distribution", {"classes"})});
+        whenIs("size_distribution", SizeDistributionKind::Classes)});
 
     sections.push_back({"coarse_graining", SectionKind::Table, false, "Coarse graining of [particles] into parcels.",
         {key("scale_factor", VT::Float, 1.0, range(atLeast(1.0)), "-", "l = d_parcel / d0."),
-         key("contact_scaling", VT::String, std::string("l3"), oneOf({"l3", "l2", "restitution", "restitution_l3"}), "",
+         key("contact_scaling", VT::String, defaultOf(ContactScaling::L3), oneOf<ContactScaling>(), "",
              "Contact force scaling (Jurtz et al. 2020, Sec. 2.1; l3 is their Eq. 3; restitution: Lu & Benyahia).",
-             when("property_scaling", {"none"})),
-         key("property_scaling", VT::String, std::string("none"), oneOf({"none", "pi"}), "",
+             whenIs("property_scaling", PropertyScaling::None)),
+         key("property_scaling", VT::String, defaultOf(PropertyScaling::None), oneOf<PropertyScaling>(), "",
              "pi: Pi scaling (Link et al. 2009, Jurtz Eqs. 1-2) instead of force scaling: the parcels are particles of "
              "diameter l d0 and density rho_g + (rho_p - rho_g)/l in a gas of viscosity l mu, colliding and dragged "
              "as single particles of their size (Re and the drag-to-weight ratio are kept); needs [gas]."),
-         key("time_step_basis", VT::String, std::string("parcel"), oneOf({"parcel", "particle"}), "",
+         key("time_step_basis", VT::String, defaultOf(TimeStepBasis::Parcel), oneOf<TimeStepBasis>(), "",
              "Diameter used in the DEM time-step criteria: parcel (PBCG) or primary particle (CG)."),
          required(key("parcel_voidage", VT::Float, std::nullopt, range(atLeast(0.0), below(1.0)), "-",
                       "Restitution scalings: voidage eps_C inside a parcel (Lu & Benyahia).",
-                      when("contact_scaling", {"restitution", "restitution_l3"})))},
+                      whenIs("contact_scaling", ContactScaling::Restitution, ContactScaling::RestitutionL3)))},
         std::nullopt});
 
-    const auto clusters = when("smoothing", {"cell_clusters"});
+    const auto clusters = whenIs("smoothing", VoidageSmoothing::CellClusters);
     const auto table = when("drag_correction", {"table"});
     sections.push_back({"coupling", SectionKind::Table, false, "Gas-particle coupling; needs [gas] and [particles].",
-        {key("drag", VT::String, std::string("gidaspow"),
-             oneOf({"gidaspow", "gidaspow_blend", "ergun", "wen_yu", "di_felice", "beetstra"}), "", "Drag law."),
-         key("drag_correction", VT::String, std::string("none"), oneOf({"none", "yang2003", "zhang2010", "table"}), "",
+        {key("drag", VT::String, std::string("gidaspow"), registered<coupling::DragLawRegistry>(), "", "Drag law."),
+         key("drag_correction", VT::String, std::string(kNoDragCorrection), registered<coupling::EmmsRegistry>({kNoDragCorrection}), "",
              "EMMS correction H_d (Jurtz et al. 2020, Sec. 2.2): yang2003 of Yang et al. 2003, zhang2010 of Zhang "
              "et al. 2010; table = [[coupling.emms_band]] or emms_file."),
-         key("voidage", VT::String, std::string("centroid"), oneOf({"centroid", "divided"}), "", "Voidage model."),
-         key("smoothing", VT::String, std::string("none"), oneOf({"none", "cell_clusters", "diffusion"}), "",
+         key("voidage", VT::String, defaultOf(VoidageModel::Centroid), oneOf<VoidageModel>(), "", "Voidage model."),
+         key("smoothing", VT::String, defaultOf(VoidageSmoothing::None), oneOf<VoidageSmoothing>(), "",
              "Voidage smoothing."),
-         key("gas_velocity_at_parcel", VT::String, std::string("cell"), oneOf({"cell", "gradient"}), "",
+         key("gas_velocity_at_parcel", VT::String, defaultOf(GasVelocityAtParcel::Cell), oneOf<GasVelocityAtParcel>(), "",
              "Gas velocity the drag sees at a parcel: its cell value, or reconstructed with the cell gradient "
              "(clipped to the neighbour range)."),
-         key("scheme", VT::String, std::string("concurrent"), oneOf({"concurrent", "sequential"}), "",
+         key("scheme", VT::String, defaultOf(CouplingScheme::Concurrent), oneOf<CouplingScheme>(), "",
              "Order of a coupling step: DEM and gas advance concurrently from state n (the parcels see the gas "
              "of step n), or the gas first and the parcels then with its new velocity, the gas taking the "
              "parcels' response into its exchange coefficient (partial elimination; momentum exchanged "
              "consistently in dense, stiff cells)."),
-         key("voidage_rate", VT::String, std::string("positions"), oneOf({"positions", "solids_flux"}), "",
+         key("voidage_rate", VT::String, defaultOf(VoidageRate::Positions), oneOf<VoidageRate>(), "",
              "d(voidage)/dt of the gas continuity: the change of the voidage from the parcels' positions between "
              "steps, or the divergence of the parcels' volume flux (no displacement pulse when a parcel crosses a "
              "face; for parcels that are a sizeable fraction of a cell)."),
@@ -268,7 +294,7 @@ std::vector<SectionSchema> buildSchema() {
              "cell_clusters: cluster edge length; 0 = use cluster_cells.", clusters),
          key("cluster_cells", VT::Integer, 8LL, range(atLeast(1.0), atMost(std::numeric_limits<int>::max())), "", "cell_clusters: cells per cluster.", clusters),
          required(key("bandwidth", VT::Float, std::nullopt, positive(), "m",
-                      "diffusion: Gaussian bandwidth b = sqrt(4 D T).", when("smoothing", {"diffusion"}))),
+                      "diffusion: Gaussian bandwidth b = sqrt(4 D T).", whenIs("smoothing", VoidageSmoothing::Diffusion))),
          // 0.35 sits just under random close packing (0.36) so packed beds are untouched while a
          // locally over-counted cell (centroid voidage can go negative) cannot stall the drag law.
          key("min_voidage", VT::Float, 0.35, range(above(0.0), below(1.0)), "-", "Clamp floor for the voidage."),
@@ -302,7 +328,7 @@ std::vector<SectionSchema> buildSchema() {
              "Interval of checkpoints (alternating checkpoint_a.bin / checkpoint_b.bin); 0 = only on SIGINT/SIGTERM."),
          key("profile_bins", VT::Integer, 0LL, range(atLeast(0.0), atMost(1e6)), "-",
              "Bins of the axial voidage profile; 0 = the mesh's own z resolution (height / mean cell height)."),
-         key("vtk_encoding", VT::String, std::string("inline"), oneOf({"inline", "appended"}), "",
+         key("vtk_encoding", VT::String, defaultOf(VtkEncoding::Inline), oneOf<VtkEncoding>(), "",
              "How .vtu/.vtp files hold their zlib-compressed arrays: inline base64 (well-formed XML, opens in "
              "every ParaView), or raw appended after the XML (smaller, faster to write, but ParaView 5.11 on a "
              "current Debian 12 refuses it: its expat reads into the raw bytes).")},

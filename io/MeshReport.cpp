@@ -24,7 +24,7 @@ void reportMesh(const std::filesystem::path& caseOrMesh, const MeshReportOptions
     mesh::ClusterTarget clusterTarget = mesh::ClusterCellCount{8};
     if (ext == ".msh" || ext == ".geo") {
         name = caseOrMesh.stem().string();
-        mesh = loadMeshFile(caseOrMesh, options.size, "auto", false);
+        mesh = loadMeshFile(caseOrMesh, options.size, MeshElements::Auto, false);
     } else {
         CaseParams params = loadConfig(caseOrMesh, options.overrides);
         if (options.size > 0.0) params.mesh.size = options.size;

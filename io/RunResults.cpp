@@ -80,7 +80,7 @@ SampleStatistics batchMeanStatistics(const std::vector<double>& samples, int bat
 double distributorArea(const mesh::Mesh& mesh, const CaseParams& params) {
     double inlet = 0.0;
     for (const BoundaryParams& b : params.boundaries)
-        if (b.type == "velocity_inlet" || b.type == "mass_flow_inlet")
+        if (b.type == BoundaryType::VelocityInlet || b.type == BoundaryType::MassFlowInlet)
             if (const int patch = mesh.findPatch(b.name); patch >= 0) inlet += mesh.patchArea(patch);
     if (inlet > 0.0) return inlet;
     double downward = 0.0;
@@ -94,11 +94,11 @@ double superficialInletVelocity(const mesh::Mesh& mesh, const CaseParams& params
         const int patch = mesh.findPatch(b.name);
         if (patch < 0) continue;
         const double patchArea = mesh.patchArea(patch);
-        if (b.type == "velocity_inlet") {
+        if (b.type == BoundaryType::VelocityInlet) {
             const double speed = b.normalVelocity ? *b.normalVelocity : (b.velocity ? norm(*b.velocity) : 0.0);
             flow += speed * patchArea;
             area += patchArea;
-        } else if (b.type == "mass_flow_inlet" && b.massFlow && params.gas) {
+        } else if (b.type == BoundaryType::MassFlowInlet && b.massFlow && params.gas) {
             flow += *b.massFlow / params.gas->density;
             area += patchArea;
         }

@@ -28,7 +28,7 @@ std::vector<graph::Task> makeTasks(const CaseParams& params, graph::SimulationSt
 
 CGDEM_REGISTER_EFFECT(graph::Effect{"coupling.emms", graph::Phase::Couple,
                                     "EMMS drag correction H_d(eps, Re) (yang2003, zhang2010 or a table)",
-                                    [](const CaseParams& p) { return coupled(p) && p.coupling.dragCorrection != "none"; },
+                                    [](const CaseParams& p) { return coupled(p) && p.coupling.dragCorrection.has_value(); },
                                     makeTasks});
 
 } // namespace cgdem::coupling

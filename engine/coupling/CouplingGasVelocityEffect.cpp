@@ -25,7 +25,7 @@ std::vector<graph::Task> makeTasks(const CaseParams& params, graph::SimulationSt
 
 CGDEM_REGISTER_EFFECT(graph::Effect{"coupling.gas_velocity", graph::Phase::Couple,
                                     "gas velocity at each parcel reconstructed with the limited cell gradient",
-                                    [](const CaseParams& p) { return coupled(p) && p.coupling.gasVelocityAtParcel == "gradient"; },
+                                    [](const CaseParams& p) { return coupled(p) && p.coupling.gasVelocityAtParcel == GasVelocityAtParcel::Gradient; },
                                     makeTasks});
 
 } // namespace cgdem::coupling

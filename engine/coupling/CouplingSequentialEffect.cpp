@@ -46,7 +46,7 @@ std::vector<graph::Task> makeTasks(const CaseParams& params, graph::SimulationSt
 
 CGDEM_REGISTER_EFFECT(graph::Effect{"coupling.gas_to_parcels", graph::Phase::Couple,
                                     "sequential coupling: the new gas velocity at the parcels before their sub-steps",
-                                    [](const CaseParams& p) { return coupled(p) && p.coupling.scheme == "sequential"; },
+                                    [](const CaseParams& p) { return coupled(p) && p.coupling.scheme == CouplingScheme::Sequential; },
                                     makeTasks});
 
 } // namespace cgdem::coupling

@@ -24,7 +24,7 @@ std::vector<graph::Task> makeTasks(const CaseParams& params, graph::SimulationSt
 
 CGDEM_REGISTER_EFFECT(graph::Effect{"coupling.smoothing", graph::Phase::Couple,
                                     "voidage smoothing: METIS cell clusters (Jurtz) or implicit diffusion (Sun & Xiao)",
-                                    [](const CaseParams& p) { return coupled(p) && p.coupling.smoothing != "none"; },
+                                    [](const CaseParams& p) { return coupled(p) && p.coupling.smoothing != VoidageSmoothing::None; },
                                     makeTasks});
 
 } // namespace cgdem::coupling

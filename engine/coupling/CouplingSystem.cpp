@@ -18,33 +18,24 @@ CouplingSettings CouplingSettings::fromParams(const CaseParams& params) {
     const CouplingParams& c = params.coupling;
     s.drag = c.drag;
     s.dragCorrection = c.dragCorrection;
-    s.voidage = voidageModelOf(c.voidage);
-    if (c.smoothing == "none") s.smoothing = Smoothing::None;
-    else if (c.smoothing == "cell_clusters") s.smoothing = Smoothing::CellClusters;
-    else if (c.smoothing == "diffusion") s.smoothing = Smoothing::Diffusion;
-    else throw InputError("coupling.smoothing: unknown smoothing '" + c.smoothing + "'; valid: cell_clusters, diffusion, none");
+    s.voidage = c.voidage;
+    s.smoothing = c.smoothing;
     if (c.clusterSize > 0.0) s.clusterTarget = mesh::ClusterEdgeLength{c.clusterSize};
     else s.clusterTarget = mesh::ClusterCellCount{static_cast<double>(c.clusterCells)};
     s.bandwidth = c.bandwidth;
-    if (c.gasVelocityAtParcel == "cell") s.gasVelocityAtParcel = GasVelocityAtParcel::Cell;
-    else if (c.gasVelocityAtParcel == "gradient") s.gasVelocityAtParcel = GasVelocityAtParcel::Gradient;
-    else throw InputError("coupling.gas_velocity_at_parcel: unknown value '" + c.gasVelocityAtParcel + "'; valid: cell, gradient");
-    if (c.scheme == "concurrent") s.sequential = false;
-    else if (c.scheme == "sequential") s.sequential = true;
-    else throw InputError("coupling.scheme: unknown value '" + c.scheme + "'; valid: concurrent, sequential");
+    s.gasVelocityAtParcel = c.gasVelocityAtParcel;
+    s.sequential = c.scheme == CouplingScheme::Sequential;
     if (s.sequential && s.gasVelocityAtParcel != GasVelocityAtParcel::Cell)
         throw InputError("coupling.scheme = \"sequential\" takes the gas velocity of the parcel's cell; "
                          "set coupling.gas_velocity_at_parcel = \"cell\"");
-    if (c.voidageRate == "positions") s.voidageRate = VoidageRate::Positions;
-    else if (c.voidageRate == "solids_flux") s.voidageRate = VoidageRate::SolidsFlux;
-    else throw InputError("coupling.voidage_rate: unknown value '" + c.voidageRate + "'; valid: positions, solids_flux");
+    s.voidageRate = c.voidageRate;
     if (!(c.minVoidage > 0.0 && c.minVoidage < 1.0)) throw InputError("coupling.min_voidage: expected a value in (0, 1)");
     s.minVoidage = c.minVoidage;
     if (params.gas) {
         s.gasDensity = params.gas->density;
         s.gasViscosity = params.gas->viscosity;
         // Π scaling: μ_CG = l μ (Jurtz Eq. 1), seen by the drag as by the gas solver (GasEffects.cpp).
-        if (params.particles && params.coarseGraining.propertyScaling == "pi") {
+        if (params.particles && params.coarseGraining.propertyScaling == PropertyScaling::Pi) {
             s.piScaling = true;
             s.gasViscosity *= params.coarseGraining.scaleFactor;
         }
@@ -58,7 +49,7 @@ CouplingSystem::CouplingSystem(CouplingSettings settings, std::shared_ptr<const 
                                const mesh::PointLocator& locator, const std::filesystem::path& caseDir)
     : settings_(std::move(settings)), mesh_(std::move(mesh)), locator_(locator) {
     drag_ = makeDragLaw(settings_.drag);
-    if (settings_.dragCorrection != "none") {
+    if (settings_.dragCorrection) {
         CouplingParams p = settings_.correctionSource;
         p.dragCorrection = settings_.dragCorrection;
         emms_ = makeEmmsCorrection(p, caseDir);

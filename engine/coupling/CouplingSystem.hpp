@@ -28,17 +28,19 @@
 
 namespace cgdem::coupling {
 
-enum class Smoothing { None, CellClusters, Diffusion };
+// The config's choices (engine/graph/CaseParams.hpp) under the coupling's names.
+// Voidage smoothing: none, cell clusters (ClusterSmoothing.hpp) or diffusion (DiffusionSmoothing.hpp).
+using Smoothing = cgdem::VoidageSmoothing;
 // The gas velocity the drag sees at a parcel: its cell's value, or reconstructed from the cell gradient
 // (GasVelocityReconstruction.hpp).
-enum class GasVelocityAtParcel { Cell, Gradient };
+using GasVelocityAtParcel = cgdem::GasVelocityAtParcel;
 // d(ε)/dt of the gas continuity: from the voidage of successive steps, or from the parcels' volume flux
 // (SolidsFluxRate.hpp).
-enum class VoidageRate { Positions, SolidsFlux };
+using VoidageRate = cgdem::VoidageRate;
 
 struct CouplingSettings {
     std::string drag = "gidaspow";
-    std::string dragCorrection = "none";
+    std::optional<std::string> dragCorrection;   // an EmmsRegistry name; none: no correction
     VoidageModel voidage = VoidageModel::Centroid;
     Smoothing smoothing = Smoothing::None;
     GasVelocityAtParcel gasVelocityAtParcel = GasVelocityAtParcel::Cell;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include <fmt/format.h>
 
@@ -14,7 +15,8 @@ double EmmsCorrection::correction(double voidage, double interstitialReynolds) c
 }
 
 std::unique_ptr<EmmsCorrection> makeEmmsCorrection(const CouplingParams& params, const std::filesystem::path& caseDir) {
-    auto model = EmmsRegistry::instance().create(params.dragCorrection, "coupling.drag_correction");
+    if (!params.dragCorrection) throw std::logic_error("makeEmmsCorrection: coupling.drag_correction is \"none\"");
+    auto model = EmmsRegistry::instance().create(*params.dragCorrection, "coupling.drag_correction");
     model->configure(params, caseDir);
     return model;
 }

@@ -4,20 +4,12 @@
 
 #include <tbb/parallel_for.h>
 
-#include "mesh/InputError.hpp"
-
 namespace cgdem::coupling {
 
 namespace {
 // Each pass moves excess one cell further out; a parcel of diameter D spreads over ≈ D / h cells.
 constexpr int kMaxSpreadPasses = 64;
 } // namespace
-
-VoidageModel voidageModelOf(const std::string& name) {
-    if (name == "centroid") return VoidageModel::Centroid;
-    if (name == "divided") return VoidageModel::Divided;
-    throw InputError("coupling.voidage: unknown voidage model '" + name + "'; valid: centroid, divided");
-}
 
 const std::array<mesh::Vec3, 29>& dividedSatellites() {
     static const std::array<mesh::Vec3, 29> points = [] {

@@ -14,13 +14,13 @@
 #include <cstdint>
 #include <vector>
 
+#include "engine/graph/CaseParams.hpp"
 #include "mesh/Mesh.hpp"
 #include "mesh/PointLocator.hpp"
 
 namespace cgdem::coupling {
 
-enum class VoidageModel { Centroid, Divided };
-VoidageModel voidageModelOf(const std::string& name);   // "centroid" | "divided"; InputError otherwise
+using VoidageModel = cgdem::VoidageModel;   // the config's coupling.voidage (engine/graph/CaseParams.hpp)
 
 // The 29 satellite offsets of a unit sphere (core, 14 at 0.6276, 14 at 0.9085).
 const std::array<mesh::Vec3, 29>& dividedSatellites();

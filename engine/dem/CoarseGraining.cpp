@@ -13,16 +13,6 @@
 
 namespace cgdem::dem {
 
-const char* contactScalingName(ContactScaling scaling) {
-    switch (scaling) {
-    case ContactScaling::L3: return "l3";
-    case ContactScaling::L2: return "l2";
-    case ContactScaling::Restitution: return "restitution";
-    case ContactScaling::RestitutionL3: return "restitution_l3";
-    }
-    return "?";
-}
-
 double restitutionLuBenyahia(double restitution, double scaleFactor, double parcelVoidage) {
     const double argument =
         1.0 + (restitution * restitution - 1.0) * scaleFactor * std::cbrt(1.0 - parcelVoidage);
@@ -44,14 +34,7 @@ CoarseGrainingRules resolveCoarseGraining(const ParticleParams& particles, const
     if (!(particles.restitution > 0.0 && particles.restitution <= 1.0))
         throw InputError(fmt::format("particles.restitution: expected 0 < e ≤ 1, got {}", particles.restitution));
 
-    const std::string& scaling = params.contactScaling;
-    if (scaling == "l3") rules.contactScaling = ContactScaling::L3;
-    else if (scaling == "l2") rules.contactScaling = ContactScaling::L2;
-    else if (scaling == "restitution") rules.contactScaling = ContactScaling::Restitution;
-    else if (scaling == "restitution_l3") rules.contactScaling = ContactScaling::RestitutionL3;
-    else
-        throw InputError("coarse_graining.contact_scaling: unknown contact scaling '" + scaling +
-                         "'; valid: l2, l3, restitution, restitution_l3");
+    rules.contactScaling = params.contactScaling;
     const bool byRestitution =
         rules.contactScaling == ContactScaling::Restitution || rules.contactScaling == ContactScaling::RestitutionL3;
     rules.forceExponent =
@@ -65,15 +48,10 @@ CoarseGrainingRules resolveCoarseGraining(const ParticleParams& particles, const
         rules.restitution = particles.restitution;
     }
 
-    const std::string& basis = params.timeStepBasis;
-    if (basis == "parcel") rules.timeStepBasis = TimeStepBasis::Parcel;
-    else if (basis == "particle") rules.timeStepBasis = TimeStepBasis::Particle;
-    else
-        throw InputError("coarse_graining.time_step_basis: unknown time-step basis '" + basis +
-                         "'; valid: parcel, particle");
+    rules.timeStepBasis = params.timeStepBasis;
 
     rules.parcelDensity = particles.density;
-    if (params.propertyScaling == "pi") {
+    if (params.propertyScaling == PropertyScaling::Pi) {
         if (!gasDensity)
             throw InputError("coarse_graining.property_scaling = \"pi\" scales the particle density against the gas's "
                              "and the gas viscosity; it needs a [gas] section (use contact_scaling for a pure-DEM run)");
@@ -87,9 +65,6 @@ CoarseGrainingRules resolveCoarseGraining(const ParticleParams& particles, const
         rules.contactScaling = ContactScaling::L2;
         rules.forceExponent = 2.0;
         rules.restitution = particles.restitution;
-    } else if (params.propertyScaling != "none") {
-        throw InputError("coarse_graining.property_scaling: unknown value '" + params.propertyScaling +
-                         "'; valid: none, pi");
     }
 
     // Combinations that make no sense.
@@ -132,7 +107,7 @@ DemTimeStep demTimeStep(const ParticleParams& particles, const CoarseGrainingRul
     // radii between theirs).
     std::vector<std::pair<double, double>> candidates;   // (primary diameter, l)
     for (const SizeClassParams& sizeClass : particles.sizeClasses)
-        if (sizeClass.scaleFactor && particles.sizeDistribution == "classes")
+        if (sizeClass.scaleFactor && particles.sizeDistribution == SizeDistributionKind::Classes)
             candidates.emplace_back(sizeClass.diameter, *sizeClass.scaleFactor);
     if (!candidates.empty()) {
         for (const SizeClassParams& sizeClass : particles.sizeClasses)
@@ -146,7 +121,7 @@ DemTimeStep demTimeStep(const ParticleParams& particles, const CoarseGrainingRul
     // et al. 2020, Eq. 3), so its Rayleigh-equivalent time is shorter by scaledContactTimeFactor. Damping ratio of the
     // unscaled law: sqrt(5/6) |β_e| for Hertz–Mindlin (LIGGGHTS), |β_e| for the linear spring–dashpot.
     const double beta = std::abs(dampingBeta(rules.restitution));
-    const double zeta0 = particles.contact == "linear_spring_dashpot" ? beta : std::sqrt(5.0 / 6.0) * beta;
+    const double zeta0 = makeContactModel(particles.contact)->dampingRatio(beta);
     result.rayleigh = std::numeric_limits<double>::infinity();
     for (const auto& [primary, scale] : candidates) {
         const double basisDiameter = rules.timeStepBasis == TimeStepBasis::Parcel ? primary * scale : primary;
@@ -180,7 +155,7 @@ DemTimeStep demTimeStep(const ParticleParams& particles, const CoarseGrainingRul
             result.basisDiameter,
             result.rayleigh < result.basisRayleigh
                 ? fmt::format(", times {:.3g} for the {}-scaled contact's stiffness and damping", result.contactFactor,
-                              contactScalingName(rules.contactScaling))
+                              nameOf(rules.contactScaling))
                 : std::string(),
             0.2 * result.rayleigh));
     result.dt = dt;

@@ -15,8 +15,8 @@
 
 namespace cgdem::dem {
 
-enum class ContactScaling { L3, L2, Restitution, RestitutionL3 };
-enum class TimeStepBasis { Parcel, Particle };
+using ContactScaling = cgdem::ContactScaling;   // the config's (engine/graph/CaseParams.hpp)
+using TimeStepBasis = cgdem::TimeStepBasis;
 
 struct CoarseGrainingRules {
     double scaleFactor = 1.0;          // l
@@ -34,7 +34,7 @@ struct CoarseGrainingRules {
 };
 
 // Validates and resolves the [coarse_graining] section against [particles]; throws InputError starting
-// with the offending key for unknown names, out-of-range values and combinations that make no sense.
+// with the offending key for out-of-range values and combinations that make no sense.
 // gasDensity: that of [gas], if any (Π scaling needs it).
 CoarseGrainingRules resolveCoarseGraining(const ParticleParams& particles, const CoarseGrainingParams& params,
                                           std::optional<double> gasDensity = std::nullopt);
@@ -66,7 +66,5 @@ struct DemTimeStep {
 // "auto" (time.dem_dt empty) gives 0.2 Δt_R; an explicit step above 0.3 Δt_R is refused with an
 // InputError naming time.dem_dt and the limit unless time.force_dt is set.
 DemTimeStep demTimeStep(const ParticleParams& particles, const CoarseGrainingRules& rules, const TimeParams& time);
-
-const char* contactScalingName(ContactScaling scaling);
 
 } // namespace cgdem::dem

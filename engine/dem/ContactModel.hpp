@@ -42,6 +42,10 @@ public:
     virtual std::string name() const = 0;
     // overlap δ > 0 [m]; approachSpeed = (v_i − v_j)·n at the contact point, > 0 when approaching [m/s].
     virtual NormalResponse evaluate(const PairProperties& pair, double overlap, double approachSpeed) const = 0;
+    // Damping ratio ζ of the unscaled law for |β_e| (the DEM time-step criteria, CoarseGraining.cpp).
+    virtual double dampingRatio(double absBeta) const = 0;
+    // Whether the law needs particles.characteristic_velocity (a V_c > 0).
+    virtual bool needsCharacteristicVelocity() const { return false; }
 };
 
 using ContactModelRegistry = ModelRegistry<NormalContactModel>;

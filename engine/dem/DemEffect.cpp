@@ -23,7 +23,7 @@ std::vector<graph::Task> makeDemTasks(const CaseParams& params, graph::Simulatio
     std::vector<std::string> wallPatches;
     if (state.mesh)
         for (const BoundaryParams& b : params.boundaries)
-            if (b.type != "pressure_outlet" && state.mesh->findPatch(b.name) >= 0) wallPatches.push_back(b.name);
+            if (b.type != BoundaryType::PressureOutlet && state.mesh->findPatch(b.name) >= 0) wallPatches.push_back(b.name);
     WallContacts* walls = nullptr;
     if (!wallPatches.empty()) {
         auto surface = std::make_shared<const mesh::WallSurface>(*state.mesh, wallPatches);

@@ -19,7 +19,7 @@
 namespace cgdem::dem {
 
 std::size_t parcelCount(const ParticleParams& particles, double scaleFactor) {
-    if (particles.countOf == "parcels") return static_cast<std::size_t>(particles.count);
+    if (particles.countOf == CountOf::Parcels) return static_cast<std::size_t>(particles.count);
     return static_cast<std::size_t>(std::llround(static_cast<double>(particles.count) / std::pow(scaleFactor, 3)));
 }
 
@@ -40,10 +40,10 @@ std::vector<double> parcelDiameters(const DemSystem& dem, const ParticleParams& 
     }
     for (double& w : weights) w /= parcelsPerPrimary;
     const std::size_t count =
-        particles.countOf == "parcels"
+        particles.countOf == CountOf::Parcels
             ? static_cast<std::size_t>(particles.count)
             : static_cast<std::size_t>(std::llround(static_cast<double>(particles.count) * parcelsPerPrimary));
-    return SizeDistribution::classes(diameters, weights, "number").sample(count, particles.seed);
+    return SizeDistribution::classes(diameters, weights, DistributionBasis::Number).sample(count, particles.seed);
 }
 } // namespace
 
@@ -99,7 +99,7 @@ void fillFromParams(DemSystem& dem, const CaseParams& params, const mesh::Mesh& 
                                                    box.lower.x(), box.lower.y(), box.lower.z(), box.upper.x(), box.upper.y(), box.upper.z())
                                      : fmt::format("the mesh below z = {:.4g} m", box.upper.z());
     try {
-        if (particles.fillPattern == "lattice")
+        if (particles.fillPattern == FillPattern::Lattice)
             fillLattice(dem, box, diameters, particles.fillSolidsFraction, particles.seed, inside);
         else
             fillBox(dem, box, diameters, particles.seed, 200, inside);

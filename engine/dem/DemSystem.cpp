@@ -34,7 +34,7 @@ DemSettings DemSettings::fromParams(const CaseParams& params) {
     requireRange(p.friction >= 0.0, "particles.friction", "μ ≥ 0", p.friction);
     requireRange(p.rollingFriction >= 0.0, "particles.rolling_friction", "μ_r ≥ 0", p.rollingFriction);
     requireRange(p.rollingDamping >= 0.0, "particles.rolling_damping", "η_r ≥ 0", p.rollingDamping);
-    if (p.contact == "linear_spring_dashpot")
+    if (makeContactModel(p.contact)->needsCharacteristicVelocity())
         requireRange(p.characteristicVelocity > 0.0, "particles.characteristic_velocity", "V_c > 0",
                      p.characteristicVelocity);
     requireRange(p.neighbourSkin > 0.0, "particles.neighbour_skin", "a skin > 0 (fraction of the diameter)",
@@ -55,7 +55,7 @@ DemSettings DemSettings::fromParams(const CaseParams& params) {
     s.rollingFriction = p.rollingFriction;
     s.rollingDamping = p.rollingDamping;
     s.characteristicVelocity = p.characteristicVelocity;
-    if (p.sizeDistribution == "classes") {
+    if (p.sizeDistribution == SizeDistributionKind::Classes) {
         bool own = false;
         for (const SizeClassParams& sizeClass : p.sizeClasses) {
             const double l = sizeClass.scaleFactor.value_or(s.coarseGraining.scaleFactor);
@@ -73,7 +73,7 @@ DemSettings DemSettings::fromParams(const CaseParams& params) {
                              "Benyahia); with classes of their own l use contact_scaling = \"l3\" or \"l2\"");
     }
     for (const BoundaryParams& b : params.boundaries) {
-        if (b.type == "pressure_outlet") continue;
+        if (b.type == BoundaryType::PressureOutlet) continue;
         if (!b.wallYoungsModulus && !b.wallPoissonRatio && !b.wallRestitution && !b.wallFriction && !b.wallRollingFriction)
             continue;
         const std::string key = "boundary." + b.name + ".";

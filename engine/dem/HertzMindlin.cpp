@@ -18,6 +18,8 @@ NormalResponse HertzMindlin::evaluate(const PairProperties& pair, double overlap
     return r;
 }
 
+double HertzMindlin::dampingRatio(double absBeta) const { return std::sqrt(5.0 / 6.0) * absBeta; }
+
 CGDEM_REGISTER_MODEL(NormalContactModel, HertzMindlin, "hertz_mindlin");
 
 } // namespace cgdem::dem

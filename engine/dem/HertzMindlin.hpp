@@ -13,6 +13,7 @@ class HertzMindlin final : public NormalContactModel {
 public:
     std::string name() const override { return "hertz_mindlin"; }
     NormalResponse evaluate(const PairProperties& pair, double overlap, double approachSpeed) const override;
+    double dampingRatio(double absBeta) const override;   // sqrt(5/6) |β_e| (LIGGGHTS)
 };
 
 } // namespace cgdem::dem

@@ -13,6 +13,8 @@ class LinearSpringDashpot final : public NormalContactModel {
 public:
     std::string name() const override { return "linear_spring_dashpot"; }
     NormalResponse evaluate(const PairProperties& pair, double overlap, double approachSpeed) const override;
+    double dampingRatio(double absBeta) const override { return absBeta; }   // γ_n = 2 |β_e| sqrt(m* k_n)
+    bool needsCharacteristicVelocity() const override { return true; }
     static double normalStiffness(const PairProperties& pair);
     static constexpr double tangentialToNormalStiffness = 2.0 / 7.0;
 };

@@ -2,12 +2,15 @@
 // A run-time selection table per model family (OpenFOAM's runTimeSelectionTable, LAMMPS' style table):
 // each model file registers its factory under its config name with CGDEM_REGISTER_MODEL, so adding a
 // model adds a file and edits no central switch. An unknown name is an InputError that starts with the
-// config key and lists the valid names.
+// config key and lists the valid names. The registry is the one list of its family's names: the config
+// schema offers names() as the key's choices (io/ConfigSchema.cpp), so a case naming an unregistered
+// model is refused when it is read.
 #include <functional>
 #include <map>
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "mesh/InputError.hpp"
 
@@ -32,6 +35,13 @@ public:
         if (it == factories_.end())
             throw InputError(key + ": unknown " + Base::family() + " model '" + name + "'; valid: " + validNames());
         return it->second();
+    }
+    bool contains(const std::string& name) const { return factories_.count(name) > 0; }
+    // Every registered name, sorted.
+    std::vector<std::string> names() const {
+        std::vector<std::string> list;
+        for (const auto& [name, factory] : factories_) list.push_back(name);
+        return list;
     }
     std::string validNames() const {
         std::string names;

@@ -46,7 +46,7 @@ std::vector<graph::Task> makeExitTasks(const CaseParams& params, graph::Simulati
     if (!locator) locator = &state.emplace<mesh::PointLocator>(mesh);
     std::vector<char> outletPatch(mesh.patches.size(), 0);
     for (const BoundaryParams& b : params.boundaries)
-        if (b.type == "pressure_outlet" && mesh.findPatch(b.name) >= 0) outletPatch[mesh.findPatch(b.name)] = 1;
+        if (b.type == BoundaryType::PressureOutlet && mesh.findPatch(b.name) >= 0) outletPatch[mesh.findPatch(b.name)] = 1;
 
     graph::Task locate;
     locate.name = "dem.locate";

@@ -34,39 +34,33 @@ SizeDistribution SizeDistribution::monodisperse(double diameter) {
     return d;
 }
 
-SizeDistribution SizeDistribution::logNormal(double diameter, const std::string& characteristic,
-                                             const std::string& basis, double geometricStd, double cutoff) {
+SizeDistribution SizeDistribution::logNormal(double diameter, CharacteristicDiameter characteristic,
+                                             DistributionBasis basis, double geometricStd, double cutoff) {
     if (!(diameter > 0.0) || !std::isfinite(diameter))
         throw InputError(fmt::format("particles.diameter: expected d > 0, got {}", diameter));
     if (!(geometricStd > 1.0) || !std::isfinite(geometricStd))
         throw InputError(fmt::format("particles.geometric_std: expected σ_g > 1, got {}", geometricStd));
     if (!(cutoff > 0.0) || !std::isfinite(cutoff))
         throw InputError(fmt::format("particles.size_cutoff: expected a cutoff > 0, got {}", cutoff));
-    if (characteristic != "d32" && characteristic != "d50")
-        throw InputError(fmt::format("particles.diameter_is = \"{}\": expected \"d32\" or \"d50\"", characteristic));
-    if (basis != "number" && basis != "volume")
-        throw InputError(fmt::format("particles.distribution_basis = \"{}\": expected \"number\" or \"volume\"", basis));
     SizeDistribution d;
     d.logStd_ = std::log(geometricStd);
-    const double offset = basis == "volume" ? 3.0 * d.logStd_ : 0.0;
+    const double offset = basis == DistributionBasis::Volume ? 3.0 * d.logStd_ : 0.0;
     d.lower_ = -cutoff + offset;
     d.upper_ = cutoff + offset;
     // Every characteristic diameter is d_n times a factor of (s, a, b): the one of unit median fixes d_n.
     d.numberMedian_ = 1.0;
-    const double unit = characteristic == "d32" ? d.sauterDiameter()
-                        : basis == "number"     ? d.medianByNumber()
-                                                : d.medianByVolume();
+    const double unit = characteristic == CharacteristicDiameter::D32 ? d.sauterDiameter()
+                        : basis == DistributionBasis::Number          ? d.medianByNumber()
+                                                                      : d.medianByVolume();
     d.numberMedian_ = diameter / unit;
     return d;
 }
 
 SizeDistribution SizeDistribution::classes(const std::vector<double>& diameters, const std::vector<double>& fractions,
-                                           const std::string& basis) {
+                                           DistributionBasis basis) {
     if (diameters.empty() || diameters.size() != fractions.size())
         throw InputError(fmt::format("particles.size_class: expected one fraction per diameter and at least one class, "
                                      "got {} diameters and {} fractions", diameters.size(), fractions.size()));
-    if (basis != "number" && basis != "volume")
-        throw InputError(fmt::format("particles.distribution_basis = \"{}\": expected \"number\" or \"volume\"", basis));
     double total = 0.0;
     for (std::size_t i = 0; i < diameters.size(); ++i) {
         if (!(diameters[i] > 0.0) || !std::isfinite(diameters[i]))
@@ -81,7 +75,7 @@ SizeDistribution SizeDistribution::classes(const std::vector<double>& diameters,
         total += fractions[i];
     }
     if (std::abs(total - 1.0) > 1e-6)
-        throw InputError(fmt::format("particles.size_class: the {} fractions sum to {:.9g}, expected 1", basis, total));
+        throw InputError(fmt::format("particles.size_class: the {} fractions sum to {:.9g}, expected 1", nameOf(basis), total));
     std::vector<std::size_t> order(diameters.size());
     for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
     std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return diameters[a] > diameters[b]; });
@@ -90,7 +84,7 @@ SizeDistribution SizeDistribution::classes(const std::vector<double>& diameters,
     for (std::size_t i : order) {
         if (fractions[i] == 0.0) continue;
         // A volume (mass) fraction holds f_i / (π d_i³ / 6) particles per unit volume.
-        const double number = basis == "volume" ? fractions[i] / std::pow(diameters[i], 3) : fractions[i];
+        const double number = basis == DistributionBasis::Volume ? fractions[i] / std::pow(diameters[i], 3) : fractions[i];
         d.classDiameters_.push_back(diameters[i]);
         d.classNumberFractions_.push_back(number);
         numberTotal += number;
@@ -101,10 +95,10 @@ SizeDistribution SizeDistribution::classes(const std::vector<double>& diameters,
 }
 
 SizeDistribution SizeDistribution::fromParams(const ParticleParams& particles) {
-    if (particles.sizeDistribution == "log_normal")
+    if (particles.sizeDistribution == SizeDistributionKind::LogNormal)
         return logNormal(particles.diameter, particles.diameterIs, particles.distributionBasis, particles.geometricStd,
                          particles.sizeCutoff);
-    if (particles.sizeDistribution == "classes") {
+    if (particles.sizeDistribution == SizeDistributionKind::Classes) {
         std::vector<double> diameters, fractions;
         for (const SizeClassParams& sizeClass : particles.sizeClasses) {
             diameters.push_back(sizeClass.diameter);
@@ -112,9 +106,6 @@ SizeDistribution SizeDistribution::fromParams(const ParticleParams& particles) {
         }
         return classes(diameters, fractions, particles.distributionBasis);
     }
-    if (particles.sizeDistribution != "monodisperse")
-        throw InputError(fmt::format("particles.size_distribution = \"{}\": expected \"monodisperse\", \"log_normal\" "
-                                     "or \"classes\"", particles.sizeDistribution));
     return monodisperse(particles.diameter);
 }
 

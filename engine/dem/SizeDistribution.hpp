@@ -26,12 +26,12 @@ namespace cgdem::dem {
 class SizeDistribution {
 public:
     static SizeDistribution monodisperse(double diameter);
-    // characteristic = "d32" | "d50"; basis = "number" | "volume"; geometricStd σ_g > 1; cutoff c > 0.
-    static SizeDistribution logNormal(double diameter, const std::string& characteristic, const std::string& basis,
+    // diameter: the d32, or the d50 of the basis (characteristic); geometricStd σ_g > 1; cutoff c > 0.
+    static SizeDistribution logNormal(double diameter, CharacteristicDiameter characteristic, DistributionBasis basis,
                                       double geometricStd, double cutoff);
-    // diameters [m] and fractions (summing to 1 within 1e-6) by basis = "number" | "volume".
+    // diameters [m] and fractions (summing to 1 within 1e-6) by number or by volume.
     static SizeDistribution classes(const std::vector<double>& diameters, const std::vector<double>& fractions,
-                                    const std::string& basis);
+                                    DistributionBasis basis);
     // From [particles] (InputError naming the key for an invalid combination).
     static SizeDistribution fromParams(const ParticleParams& particles);
 

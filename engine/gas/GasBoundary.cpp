@@ -6,16 +6,6 @@
 
 namespace cgdem::gas {
 
-BoundaryKind boundaryKindFromName(const std::string& type) {
-    if (type == "velocity_inlet") return BoundaryKind::VelocityInlet;
-    if (type == "mass_flow_inlet") return BoundaryKind::MassFlowInlet;
-    if (type == "pressure_outlet") return BoundaryKind::PressureOutlet;
-    if (type == "wall") return BoundaryKind::Wall;
-    if (type == "slip_wall") return BoundaryKind::SlipWall;
-    throw InputError(fmt::format("boundary type '{}': unknown; valid: velocity_inlet, mass_flow_inlet, "
-                                 "pressure_outlet, wall, slip_wall", type));
-}
-
 GasBoundary GasBoundary::fromParams(const mesh::Mesh& mesh, const std::vector<BoundaryParams>& boundaries,
                                     double density, const std::string& configName) {
     GasBoundary result;
@@ -27,7 +17,7 @@ GasBoundary GasBoundary::fromParams(const mesh::Mesh& mesh, const std::vector<Bo
             throw InputError(fmt::format("{}:{}: [boundary.{}]: the mesh {} has no physical surface group '{}'",
                                          configName, boundary.line, boundary.name, mesh.source, boundary.name));
         PatchCondition& condition = result.patches[patch];
-        condition.kind = boundaryKindFromName(boundary.type);
+        condition.kind = boundary.type;
         if (condition.kind == BoundaryKind::VelocityInlet) {
             if (boundary.velocity) condition.superficialVelocity = Vec3((*boundary.velocity)[0], (*boundary.velocity)[1], (*boundary.velocity)[2]);
             else if (boundary.normalVelocity) {

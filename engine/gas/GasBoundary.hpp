@@ -19,7 +19,7 @@
 
 namespace cgdem::gas {
 
-enum class BoundaryKind { VelocityInlet, MassFlowInlet, PressureOutlet, Wall, SlipWall };
+using BoundaryKind = cgdem::BoundaryType;   // the config's boundary.<group>.type
 
 struct PatchCondition {
     BoundaryKind kind = BoundaryKind::Wall;
@@ -45,7 +45,5 @@ struct GasBoundary {
     bool hasPressureOutlet() const;
     const PatchCondition& of(const mesh::Mesh& mesh, mesh::Index face) const { return patches[mesh.patchOf(face)]; }
 };
-
-BoundaryKind boundaryKindFromName(const std::string& type);   // the config's type names
 
 } // namespace cgdem::gas

@@ -52,7 +52,7 @@ std::vector<graph::Task> makeGasTasks(const CaseParams& params, graph::Simulatio
     const std::string configName = params.configFile.filename().string();
     GasSettings settings = GasSettings::fromParams(*params.gas, params.gravity, configName, params.particles.has_value());
     // Π scaling of the coarse graining (Jurtz Eq. 1): the parcels' gas has the viscosity l μ.
-    if (params.particles && params.coarseGraining.propertyScaling == "pi") settings.viscosity *= params.coarseGraining.scaleFactor;
+    if (params.particles && params.coarseGraining.propertyScaling == PropertyScaling::Pi) settings.viscosity *= params.coarseGraining.scaleFactor;
     GasBoundary boundary = GasBoundary::fromParams(*state.mesh, params.boundaries, settings.density, configName);
     // Its fields go into the run's store, where the coupling finds them by name (engine/coupling/GasLink.hpp).
     GasRun& run = state.emplace<GasRun>(state.mesh, settings, std::move(boundary), state.fields);

@@ -1,6 +1,7 @@
 #pragma once
 // Physical and numerical settings of the gas solver, filled from the case's [gas] section (or directly by
-// tests). Every choice is an enum; defaults are the PISO set-up (Issa 1986) of GasSolver.hpp.
+// tests). Every choice is an enum; defaults are the PISO set-up (Issa 1986) of GasSolver.hpp. The enums are
+// those of the config (engine/graph/CaseParams.hpp, with their names), under the solver's names here.
 #include <string>
 
 #include "engine/gas/CellFields.hpp"
@@ -10,33 +11,34 @@
 namespace cgdem::gas {
 
 // Model A: -eps grad p in the gas (Zhou et al. 2010 set II); Model B: -grad p.
-enum class MomentumModel { A, B };
+using MomentumModel = cgdem::MomentumModel;
 // Face value of the convected velocity: first-order upwind, or the TVD van Leer limiter on the
 // unstructured NVD form of Jasak (1996), second order where the field is smooth.
-enum class ConvectionScheme { Upwind, VanLeer };
+using ConvectionScheme = cgdem::ConvectionScheme;
 // Implicit Euler or second-order backward differences (BDF2; the first step is Euler).
-enum class TimeScheme { Euler, Bdf2 };
+using TimeScheme = cgdem::TimeScheme;
 // Preconditioner of the pressure CG: diagonal scaling, or block diagonal incomplete Cholesky
 // (BlockIncompleteCholesky.hpp), chosen by measurement in tests/bench/bench_gas_step.cpp.
 // Auto: the two-level cycle from kTwoLevelFromCells cells up, the incomplete Cholesky below (measured in
 // tests/bench/bench_gas_step.cpp on the rect_bed column: equal time per step at 73 k cells, the two-level
 // 1.8 times faster at 583 k cells with 27 instead of 357 pressure iterations per step, and 2 times slower
 // at 10 k cells, where its setup dominates).
-enum class PressurePreconditioner { Auto, Jacobi, BlockIncompleteCholesky, TwoLevelAggregation };
+using PressurePreconditioner = cgdem::PressurePreconditioner;
 constexpr long kTwoLevelFromCells = 100000;
 
 // Cell gradients (LeastSquaresGradient.hpp): the linear fit on the face neighbours, the quadratic fit on the
 // vertex neighbours, or "auto": quadratic where the mesh needs it (any cell that is not a hexahedron, or a
 // face more than 5 degrees non-orthogonal), linear on orthogonal hexahedra where both are second order.
-enum class GradientChoice { Auto, Linear, Quadratic };
+using GradientChoice = cgdem::GradientChoice;
 
 // The pressure part of the cell velocity after each pressure solve: −(pc rA) ∇p_c from the Gauss gradient,
-// or reconstructed from the face flux corrections (FluxReconstruction.hpp).
-enum class VelocityUpdate { CellGradient, FaceFlux };
+// or reconstructed from the face flux corrections (FluxReconstruction.hpp). Auto is the config's: fromParams
+// resolves it (FaceFlux with [particles]); the solver treats a left-over Auto as CellGradient.
+using VelocityUpdate = cgdem::VelocityUpdate;
 
 // Turbulence: none (no turbulence fields, nodes or arrays), or the realizable k–epsilon model
 // (RealizableKEpsilon.hpp) with standard wall functions.
-enum class TurbulenceModel { Laminar, RealizableKEpsilon };
+using TurbulenceModel = cgdem::TurbulenceModel;
 
 // Largest diagonal of the momentum matrix over its time and exchange terms (ρ ε V / Δt + K V) above which
 // a divergence is put down to the step (a Courant or diffusion number of several): PISO's splitting error
@@ -74,9 +76,9 @@ struct GasSettings {
     double turbulenceIntensity = 0.05;     // inlet u' / |u|
     double turbulenceLengthScale = 0.01;   // inlet length scale [m]
 
-    // From the case's [gas] section; throws InputError for choices this solver does not provide.
+    // From the case's [gas] section (its choices are already enums: nothing left to refuse).
     // gravity: the case's [case] gravity, shared with the DEM; coupled: the scene has [particles] (what
-    // velocity_update = "auto" resolves by).
+    // velocity_update = "auto" resolves by); configName: the config file, kept for callers' symmetry.
     static GasSettings fromParams(const GasParams& params, const Vector3& gravity, const std::string& configName,
                                   bool coupled = false);
 };

@@ -39,7 +39,7 @@ void printCheck(const CaseParams& params, const graph::Simulation& simulation) {
                              mesh.nFaces(), mesh.nInternalFaces, mesh.totalVolume());
     for (const auto& b : params.boundaries) {
         const int p = mesh.findPatch(b.name);
-        std::cout << fmt::format("  boundary {:<12} {:<16} {} faces, {:.6g} m2\n", b.name, b.type, mesh.patches[p].size,
+        std::cout << fmt::format("  boundary {:<12} {:<16} {} faces, {:.6g} m2\n", b.name, nameOf(b.type), mesh.patches[p].size,
                                  mesh.patchArea(p));
     }
     std::cout << fmt::format("time: end {:g} s, coupling step {:.6g} s", params.time.end, stepping.couplingDt);

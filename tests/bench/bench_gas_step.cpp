@@ -51,9 +51,9 @@ int main(int argc, char** argv) {
         settings.pressureSolver.tolerance = 1e-8;
         settings.pressurePreconditioner = preconditioner;
         BoundaryParams inlet, outlet, walls;
-        inlet.name = "inlet"; inlet.type = "velocity_inlet"; inlet.normalVelocity = 0.2;
-        outlet.name = "outlet"; outlet.type = "pressure_outlet";
-        walls.name = "walls"; walls.type = "wall";
+        inlet.name = "inlet"; inlet.type = BoundaryType::VelocityInlet; inlet.normalVelocity = 0.2;
+        outlet.name = "outlet"; outlet.type = BoundaryType::PressureOutlet;
+        walls.name = "walls"; walls.type = BoundaryType::Wall;
         gas::GasSolver solver(mesh, settings, gas::GasBoundary::fromParams(*mesh, {inlet, outlet, walls}, settings.density, "bench"));
         solver.advance(1e-3);   // warm-up: first step from rest
         long iterations = 0;

@@ -33,10 +33,10 @@ void runStretchedTetDuct(bool variableVoidage) {
     settings.turbulence = TurbulenceModel::RealizableKEpsilon;
     settings.turbulenceLengthScale = 0.0014;
     const double speed = 5.0;
-    auto inlet = test::boundaryOf("inlet", "velocity_inlet");
+    auto inlet = test::boundaryOf("inlet", BoundaryType::VelocityInlet);
     inlet.normalVelocity = speed;
-    GasSolver solver = test::makeSolver(mesh, settings, {{"inlet", inlet}, {"outlet", test::boundaryOf("outlet", "pressure_outlet")},
-                                                         {"walls", test::boundaryOf("walls", "wall")}});
+    GasSolver solver = test::makeSolver(mesh, settings, {{"inlet", inlet}, {"outlet", test::boundaryOf("outlet", BoundaryType::PressureOutlet)},
+                                                         {"walls", test::boundaryOf("walls", BoundaryType::Wall)}});
     if (variableVoidage) solver.prescribeVoidage([](const Vec3& x) { return 0.45 + 0.55 * std::abs(x.y() - 0.01) / 0.01; });
     // U dt = 1 mm. (At dt = 1e-3 the laminar solver itself diverges on this mesh once the viscosity is
     // 100 times that of air, mu = 2e-3 Pa s, as mu_t is here: the limit is the gas solver's, not the model's.)

@@ -2,6 +2,10 @@
 // schema, overrides are validated like the file, and each kind of bad input throws an InputError whose
 // message starts with "file:line:" of the offending node and names the key.
 #include "TestFolder.hpp"
+#include "engine/coupling/DragLaw.hpp"
+#include "engine/coupling/EmmsCorrection.hpp"
+#include "engine/dem/ContactModel.hpp"
+#include "engine/dem/RollingModel.hpp"
 #include "engine/gas/GasSettings.hpp"
 #include "io/Config.hpp"
 #include "io/ConfigSchema.hpp"
@@ -14,6 +18,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -212,7 +217,7 @@ TEST(Config, FullConfigReadsEveryValue) {
     EXPECT_EQ(params.caseDir, file.parent_path());
     EXPECT_EQ(params.mesh.file, fs::path("bed.geo"));
     EXPECT_DOUBLE_EQ(params.mesh.size, 0.003);
-    EXPECT_EQ(params.mesh.elements, "hex");
+    EXPECT_EQ(params.mesh.elements, MeshElements::Hex);
     EXPECT_TRUE(params.mesh.renumber);
 
     ASSERT_EQ(params.boundaries.size(), 5u);
@@ -220,7 +225,7 @@ TEST(Config, FullConfigReadsEveryValue) {
     for (const auto& boundary : params.boundaries) names.push_back(boundary.name);
     EXPECT_EQ(names, (std::vector<std::string>{"distributor", "inlet", "outlet", "top", "walls"}));
     const auto& inlet = params.boundaries[1];
-    EXPECT_EQ(inlet.type, "velocity_inlet");
+    EXPECT_EQ(inlet.type, BoundaryType::VelocityInlet);
     ASSERT_TRUE(inlet.velocity);
     EXPECT_EQ(*inlet.velocity, (Vector3{0.0, 0.0, 1.2}));
     EXPECT_FALSE(inlet.normalVelocity);
@@ -231,18 +236,18 @@ TEST(Config, FullConfigReadsEveryValue) {
 
     ASSERT_TRUE(params.gas && params.particles);
     EXPECT_DOUBLE_EQ(params.gas->viscosity, 1.855e-5);
-    EXPECT_EQ(params.gas->momentumModel, "B");
+    EXPECT_EQ(params.gas->momentumModel, MomentumModel::B);
     EXPECT_EQ(params.gravity, (Vector3{0.0, -9.81, 0.0}));
     EXPECT_DOUBLE_EQ(params.gas->voidage, 0.9);
-    EXPECT_EQ(params.gas->convection, "upwind");
-    EXPECT_EQ(params.gas->timeScheme, "bdf2");
+    EXPECT_EQ(params.gas->convection, ConvectionScheme::Upwind);
+    EXPECT_EQ(params.gas->timeScheme, TimeScheme::Bdf2);
     EXPECT_EQ(params.gas->correctors, 3);
     EXPECT_EQ(params.gas->outerCorrectors, 2);
     EXPECT_EQ(params.gas->nonOrthogonalCorrectors, 0);
     EXPECT_DOUBLE_EQ(params.gas->velocityRelaxation, 0.7);
     EXPECT_DOUBLE_EQ(params.gas->pressureRelaxation, 0.3);
     EXPECT_DOUBLE_EQ(params.gas->pressureTolerance, 1e-8);
-    EXPECT_EQ(params.gas->pressurePreconditioner, "two_level");
+    EXPECT_EQ(params.gas->pressurePreconditioner, PressurePreconditioner::TwoLevelAggregation);
     EXPECT_EQ(gas::GasSettings::fromParams(*params.gas, params.gravity, "case.toml").pressurePreconditioner,
               gas::PressurePreconditioner::TwoLevelAggregation);
     EXPECT_DOUBLE_EQ(params.particles->density, 2523.0);
@@ -252,9 +257,9 @@ TEST(Config, FullConfigReadsEveryValue) {
     EXPECT_EQ(params.particles->rollingModel, "epsd");
     EXPECT_EQ(params.particles->seed, 42u);
     EXPECT_DOUBLE_EQ(params.coarseGraining.scaleFactor, 3.0);
-    EXPECT_EQ(params.coarseGraining.contactScaling, "restitution_l3");
+    EXPECT_EQ(params.coarseGraining.contactScaling, ContactScaling::RestitutionL3);
     EXPECT_DOUBLE_EQ(params.coarseGraining.parcelVoidage, 0.4);
-    EXPECT_EQ(params.coarseGraining.timeStepBasis, "particle");
+    EXPECT_EQ(params.coarseGraining.timeStepBasis, TimeStepBasis::Particle);
     EXPECT_EQ(params.coupling.drag, "gidaspow_blend");
     EXPECT_DOUBLE_EQ(params.coupling.clusterSize, 0.012);
     EXPECT_DOUBLE_EQ(params.coupling.minVoidage, 0.3);
@@ -344,7 +349,7 @@ TEST(Config, DefaultsFillInFromTheSchema) {
     EXPECT_FALSE(params.time.demDt);  // "auto"
     EXPECT_EQ(params.output, OutputParams{});
     EXPECT_DOUBLE_EQ(params.output.vtkInterval, schemaDefault("output", "vtk_interval"));
-    EXPECT_EQ(params.mesh.elements, "auto");
+    EXPECT_EQ(params.mesh.elements, MeshElements::Auto);
     EXPECT_TRUE(params.boundaries.empty());
 
     // Absent [gas] / [particles] mean the effect is off.
@@ -434,6 +439,130 @@ TEST(Config, SchemaDescriptionListsEveryKey) {
     for (const auto& section : configSchema())
         for (const auto& key : section.keys) EXPECT_NE(text.find(key.name), std::string::npos) << key.name;
     EXPECT_NE(text.find("[[output.probe]]"), std::string::npos);
+}
+
+// --- model choices -------------------------------------------------------------------------------------
+
+namespace {
+
+const std::vector<std::string>& choicesOf(const std::string& section, const std::string& key) {
+    const SectionSchema* schema = findSection(section);
+    EXPECT_NE(schema, nullptr) << section;
+    const KeySchema* found = schema ? findKey(*schema, key) : nullptr;
+    EXPECT_NE(found, nullptr) << section << "." << key;
+    static const std::vector<std::string> none;
+    return found ? found->validator.choices : none;
+}
+
+// The enum's one name table (engine/graph/CaseParams.hpp) round-trips, and is what the schema offers for the
+// key (and its default, if any, is one of its names).
+template <class E>
+void expectNameTableBacksKey(const std::string& section, const std::string& key, std::set<std::string>& covered) {
+    const std::string dotted = section + "." + key;
+    covered.insert(dotted);
+    const std::vector<std::string> names = choiceNames<E>();
+    ASSERT_FALSE(names.empty()) << dotted;
+    EXPECT_EQ(std::set<std::string>(names.begin(), names.end()).size(), names.size()) << dotted << ": a name twice";
+    std::set<E> values;
+    for (const Choice<E>& choice : choiceTable(E{})) values.insert(choice.value);
+    EXPECT_EQ(values.size(), names.size()) << dotted << ": a value twice";
+    for (const std::string& name : names) {
+        const std::optional<E> value = choiceOf<E>(name);
+        ASSERT_TRUE(value.has_value()) << dotted << " = " << name;
+        EXPECT_EQ(nameOf(*value), name) << dotted;
+    }
+    EXPECT_FALSE(choiceOf<E>("no_such_name").has_value()) << dotted;
+    EXPECT_EQ(choicesOf(section, key), names) << dotted << ": the schema's choices are not the name table's";
+    const KeySchema* schema = findKey(*findSection(section), key);
+    if (schema && schema->defaultValue) {
+        EXPECT_TRUE(choiceOf<E>(std::get<std::string>(*schema->defaultValue)).has_value()) << dotted << ": default";
+    }
+}
+
+} // namespace
+
+TEST(ConfigChoices, EveryNameTableRoundTripsAndIsTheSchemasChoices) {
+    std::set<std::string> covered;
+    expectNameTableBacksKey<MeshElements>("mesh", "elements", covered);
+    expectNameTableBacksKey<BoundaryType>("boundary", "type", covered);
+    expectNameTableBacksKey<TurbulenceModel>("gas", "turbulence", covered);
+    expectNameTableBacksKey<MomentumModel>("gas", "momentum_model", covered);
+    expectNameTableBacksKey<ConvectionScheme>("gas", "convection", covered);
+    expectNameTableBacksKey<GradientChoice>("gas", "gradient", covered);
+    expectNameTableBacksKey<VelocityUpdate>("gas", "velocity_update", covered);
+    expectNameTableBacksKey<TimeScheme>("gas", "time_scheme", covered);
+    expectNameTableBacksKey<MomentumPredictor>("gas", "momentum_predictor", covered);
+    expectNameTableBacksKey<PressurePreconditioner>("gas", "pressure_preconditioner", covered);
+    expectNameTableBacksKey<SizeDistributionKind>("particles", "size_distribution", covered);
+    expectNameTableBacksKey<CharacteristicDiameter>("particles", "diameter_is", covered);
+    expectNameTableBacksKey<DistributionBasis>("particles", "distribution_basis", covered);
+    expectNameTableBacksKey<CountOf>("particles", "count_of", covered);
+    expectNameTableBacksKey<FillPattern>("particles", "fill_pattern", covered);
+    expectNameTableBacksKey<ContactScaling>("coarse_graining", "contact_scaling", covered);
+    expectNameTableBacksKey<PropertyScaling>("coarse_graining", "property_scaling", covered);
+    expectNameTableBacksKey<TimeStepBasis>("coarse_graining", "time_step_basis", covered);
+    expectNameTableBacksKey<VoidageModel>("coupling", "voidage", covered);
+    expectNameTableBacksKey<VoidageSmoothing>("coupling", "smoothing", covered);
+    expectNameTableBacksKey<GasVelocityAtParcel>("coupling", "gas_velocity_at_parcel", covered);
+    expectNameTableBacksKey<CouplingScheme>("coupling", "scheme", covered);
+    expectNameTableBacksKey<VoidageRate>("coupling", "voidage_rate", covered);
+    expectNameTableBacksKey<VtkEncoding>("output", "vtk_encoding", covered);
+    // Registry-backed keys (ConfigChoices.RegistryBackedKeysOfferExactlyTheRegistrysNames).
+    for (const char* key : {"particles.contact", "particles.rolling_model", "coupling.drag", "coupling.drag_correction"})
+        covered.insert(key);
+
+    // Every built-in key with choices is one of the above: no list of names is written out anywhere else.
+    std::set<std::string> effectSections;
+    for (const SectionSchema& section : config::SectionRegistry::instance().sections()) effectSections.insert(section.path);
+    for (const SectionSchema& section : configSchema()) {
+        if (effectSections.count(section.path)) continue;
+        for (const KeySchema& key : section.keys)
+            if (!key.validator.choices.empty()) {
+                EXPECT_TRUE(covered.count(section.path + "." + key.name)) << section.path << "." << key.name << " has choices of its own";
+            }
+    }
+}
+
+TEST(ConfigChoices, RegistryBackedKeysOfferExactlyTheRegistrysNames) {
+    EXPECT_EQ(choicesOf("particles", "contact"), dem::ContactModelRegistry::instance().names());
+    EXPECT_EQ(choicesOf("particles", "rolling_model"), dem::RollingModelRegistry::instance().names());
+    EXPECT_EQ(choicesOf("coupling", "drag"), coupling::DragLawRegistry::instance().names());
+    std::vector<std::string> corrections{kNoDragCorrection};
+    for (const std::string& name : coupling::EmmsRegistry::instance().names()) corrections.push_back(name);
+    EXPECT_EQ(choicesOf("coupling", "drag_correction"), corrections);
+    // The registries hold the models the docs name, and the defaults are among them.
+    for (const char* name : {"hertz_mindlin", "linear_spring_dashpot"}) EXPECT_TRUE(dem::ContactModelRegistry::instance().contains(name)) << name;
+    for (const char* name : {"cdt", "epsd"}) EXPECT_TRUE(dem::RollingModelRegistry::instance().contains(name)) << name;
+    for (const char* name : {"gidaspow", "gidaspow_blend", "ergun", "wen_yu", "di_felice", "beetstra"})
+        EXPECT_TRUE(coupling::DragLawRegistry::instance().contains(name)) << name;
+    for (const char* name : {"yang2003", "zhang2010", "table"}) EXPECT_TRUE(coupling::EmmsRegistry::instance().contains(name)) << name;
+    EXPECT_EQ(std::get<std::string>(*findKey(*findSection("particles"), "contact")->defaultValue), ParticleParams{}.contact);
+    EXPECT_EQ(std::get<std::string>(*findKey(*findSection("particles"), "rolling_model")->defaultValue), ParticleParams{}.rollingModel);
+    EXPECT_EQ(std::get<std::string>(*findKey(*findSection("coupling"), "drag")->defaultValue), CouplingParams{}.drag);
+    EXPECT_EQ(std::get<std::string>(*findKey(*findSection("coupling"), "drag_correction")->defaultValue), kNoDragCorrection);
+    // characteristic_velocity applies with the contact laws that need one.
+    const auto& condition = findKey(*findSection("particles"), "characteristic_velocity")->appliesWhen;
+    ASSERT_TRUE(condition.has_value());
+    EXPECT_EQ(condition->values, std::vector<std::string>{"linear_spring_dashpot"});
+
+    // A registered name reads as itself, "none" as no correction, and it reads back through resolvedToml.
+    const fs::path dir = testFolder();
+    const fs::path file = writeFile(dir, "case.toml",
+                                    minimal + "[gas]\n" + particlesBlock + "[coupling]\ndrag_correction = \"none\"\ndrag = \"beetstra\"\n");
+    const CaseParams plain = loadConfig(file);
+    EXPECT_FALSE(plain.coupling.dragCorrection.has_value());
+    EXPECT_EQ(plain.coupling.drag, "beetstra");
+    const std::string resolved = resolvedToml(plain);
+    EXPECT_THAT(resolved, ::testing::HasSubstr("drag_correction = 'none'"));
+    const CaseParams again = loadConfig(writeFile(dir, "resolved.toml", resolved));
+    EXPECT_EQ(comparable(again), comparable(plain));
+    const CaseParams yang = loadConfig(file, {"coupling.drag_correction=yang2003"});
+    EXPECT_EQ(yang.coupling.dragCorrection.value_or("(none)"), "yang2003");
+    EXPECT_EQ(comparable(loadConfig(writeFile(dir, "yang.toml", resolvedToml(yang)))), comparable(yang));
+    // An unregistered name is refused at reading, with the nearest registered one.
+    const std::string message = errorOf(writeFile(dir, "full.toml", fullConfig), {"particles.contact=hooke"});
+    EXPECT_THAT(message, ::testing::HasSubstr("unknown name \"hooke\""));
+    EXPECT_THAT(message, ::testing::HasSubstr("hertz_mindlin"));
 }
 
 // --- bad configs ---------------------------------------------------------------------------------------
@@ -722,7 +851,7 @@ TEST(Config, SizeClassesReadInOrderWithTheirSauterMeanAsTheDiameter) {
     ASSERT_EQ(params.particles->sizeClasses.size(), 3u);
     EXPECT_EQ(params.particles->sizeClasses[1].diameter, 1.5e-3);
     EXPECT_EQ(params.particles->sizeClasses[2].fraction, 0.3);
-    EXPECT_EQ(params.particles->distributionBasis, "volume");
+    EXPECT_EQ(params.particles->distributionBasis, DistributionBasis::Volume);
     EXPECT_NEAR(params.particles->diameter, 1.0 / (0.2 / 1.0e-3 + 0.5 / 1.5e-3 + 0.3 / 2.0e-3), 1e-15);
     // The resolved config carries the table and loads to the same parameters.
     const std::string resolved = resolvedToml(params);

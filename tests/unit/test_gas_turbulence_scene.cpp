@@ -21,7 +21,7 @@ using namespace cgdem;
 
 namespace {
 
-CaseParams ductParams(const std::string& turbulence) {
+CaseParams ductParams(TurbulenceModel turbulence) {
     CaseParams params = io::loadConfig(std::filesystem::path(CGDEM_SOURCE_DIR) / "cases/duct");
     params.mesh.size = 0.004;   // 1250 cells: the scene, not the flow, is under test
     params.gas->turbulence = turbulence;
@@ -44,7 +44,7 @@ bool hasCheckpointSection(const graph::SimulationState& state, const std::string
 } // namespace
 
 TEST(GasTurbulenceScene, LaminarSceneHasNoTurbulenceNodeOrArrays) {
-    const CaseParams params = ductParams("laminar");
+    const CaseParams params = ductParams(TurbulenceModel::Laminar);
     graph::Simulation simulation(params, io::loadCaseMesh(params));
     const graph::TaskGraph& outer = simulation.graph().outer();
     EXPECT_TRUE(hasTask(outer, "gas.piso_step"));
@@ -58,9 +58,9 @@ TEST(GasTurbulenceScene, LaminarSceneHasNoTurbulenceNodeOrArrays) {
 }
 
 TEST(GasTurbulenceScene, RealizableKEpsilonSceneHasItsNodeFieldsAndCheckpoint) {
-    const CaseParams laminarParams = ductParams("laminar");
+    const CaseParams laminarParams = ductParams(TurbulenceModel::Laminar);
     graph::Simulation laminar(laminarParams, io::loadCaseMesh(laminarParams));
-    const CaseParams params = ductParams("realizable_k_epsilon");
+    const CaseParams params = ductParams(TurbulenceModel::RealizableKEpsilon);
     graph::Simulation simulation(params, io::loadCaseMesh(params));
     const graph::TaskGraph& outer = simulation.graph().outer();
     ASSERT_TRUE(hasTask(outer, "gas.turbulence_step"));
@@ -86,16 +86,17 @@ TEST(GasTurbulenceScene, RealizableKEpsilonSceneHasItsNodeFieldsAndCheckpoint) {
 }
 
 TEST(GasTurbulenceScene, UnknownModelIsRefusedNamingTheValidOnes) {
-    GasParams gas;
-    gas.turbulence = "les";
+    // The choice is an enum: an unknown name stops where the config is read, which names the key, the name and
+    // the valid ones.
     try {
-        gas::GasSettings::fromParams(gas, {0, 0, -9.81}, "case.toml");
+        (void)io::loadConfig(std::filesystem::path(CGDEM_SOURCE_DIR) / "cases/duct", {"gas.turbulence=les"});
         FAIL() << "no error";
     } catch (const InputError& error) {
         EXPECT_THAT(error.what(), ::testing::HasSubstr("gas.turbulence"));
         EXPECT_THAT(error.what(), ::testing::HasSubstr("les"));
         EXPECT_THAT(error.what(), ::testing::HasSubstr("realizable_k_epsilon"));
     }
-    gas.turbulence = "realizable_k_epsilon";
+    GasParams gas;
+    gas.turbulence = TurbulenceModel::RealizableKEpsilon;
     EXPECT_EQ(gas::GasSettings::fromParams(gas, {0, 0, -9.81}, "case.toml").turbulence, gas::TurbulenceModel::RealizableKEpsilon);
 }

@@ -39,23 +39,24 @@ double normalPdf(double z) { return std::exp(-0.5 * z * z) / std::sqrt(2.0 * std
 TEST(SizeDistribution, UntruncatedMomentsFollowHatchChoate) {
     const double sigmaG = 1.6, s = std::log(sigmaG);
     // A cutoff of 10 standard deviations leaves the moments up to k = 3 untouched to far below 1e-9.
-    const SizeDistribution number = SizeDistribution::logNormal(64e-6, "d50", "number", sigmaG, 10.0);
+    const SizeDistribution number = SizeDistribution::logNormal(64e-6, CharacteristicDiameter::D50, DistributionBasis::Number, sigmaG, 10.0);
     EXPECT_NEAR(number.numberMedian(), 64e-6, 1e-18);
     EXPECT_NEAR(number.sauterDiameter() / number.numberMedian(), std::exp(2.5 * s * s), 1e-9);
     EXPECT_NEAR(number.medianByVolume() / number.numberMedian(), std::exp(3.0 * s * s), 1e-9);
-    const SizeDistribution volume = SizeDistribution::logNormal(64e-6, "d50", "volume", sigmaG, 10.0);
+    const SizeDistribution volume = SizeDistribution::logNormal(64e-6, CharacteristicDiameter::D50, DistributionBasis::Volume, sigmaG, 10.0);
     EXPECT_NEAR(volume.medianByVolume(), 64e-6, 1e-15);
     EXPECT_NEAR(volume.numberMedian(), 64e-6 * std::exp(-3.0 * s * s), 1e-15);
 }
 
 TEST(SizeDistribution, TheGivenDiameterIsThatOfTheTruncatedDistribution) {
-    for (const char* basis : {"number", "volume"}) {
-        const SizeDistribution d32 = SizeDistribution::logNormal(64e-6, "d32", basis, 1.8, 2.0);
+    for (const DistributionBasis basisValue : {DistributionBasis::Number, DistributionBasis::Volume}) {
+        const std::string_view basis = nameOf(basisValue);
+        const SizeDistribution d32 = SizeDistribution::logNormal(64e-6, CharacteristicDiameter::D32, basisValue, 1.8, 2.0);
         EXPECT_NEAR(d32.sauterDiameter(), 64e-6, 1e-17) << basis;
-        const SizeDistribution d50 = SizeDistribution::logNormal(64e-6, "d50", basis, 1.8, 2.0);
-        EXPECT_NEAR(std::string(basis) == "number" ? d50.medianByNumber() : d50.medianByVolume(), 64e-6, 1e-15) << basis;
+        const SizeDistribution d50 = SizeDistribution::logNormal(64e-6, CharacteristicDiameter::D50, basisValue, 1.8, 2.0);
+        EXPECT_NEAR(basisValue == DistributionBasis::Number ? d50.medianByNumber() : d50.medianByVolume(), 64e-6, 1e-15) << basis;
         // The truncation brackets the median of its basis symmetrically in ln d.
-        const double median = std::string(basis) == "number" ? d50.numberMedian() : d50.numberMedian() * std::exp(3.0 * std::pow(std::log(1.8), 2));
+        const double median = basisValue == DistributionBasis::Number ? d50.numberMedian() : d50.numberMedian() * std::exp(3.0 * std::pow(std::log(1.8), 2));
         EXPECT_NEAR(std::log(d50.largest() / median), 2.0 * std::log(1.8), 1e-12) << basis;
         EXPECT_NEAR(std::log(median / d50.smallest()), 2.0 * std::log(1.8), 1e-12) << basis;
     }
@@ -63,7 +64,7 @@ TEST(SizeDistribution, TheGivenDiameterIsThatOfTheTruncatedDistribution) {
 
 TEST(SizeDistribution, SamplesReproduceTheDistribution) {
     const double sigmaG = 1.5, s = std::log(sigmaG), cutoff = 3.0;
-    const SizeDistribution dist = SizeDistribution::logNormal(64e-6, "d32", "volume", sigmaG, cutoff);
+    const SizeDistribution dist = SizeDistribution::logNormal(64e-6, CharacteristicDiameter::D32, DistributionBasis::Volume, sigmaG, cutoff);
     const std::vector<double> d = dist.sample(200000, 7);
     ASSERT_EQ(d.size(), 200000u);
     EXPECT_TRUE(std::is_sorted(d.begin(), d.end(), std::greater<>())) << "largest first";
@@ -105,18 +106,19 @@ TEST(SizeDistribution, MonodisperseIsOneDiameter) {
 
 TEST(SizeDistribution, RefusesAGeometricStdOfOneOrLessNamingTheKey) {
     try {
-        (void)SizeDistribution::logNormal(64e-6, "d32", "volume", 1.0, 3.0);
+        (void)SizeDistribution::logNormal(64e-6, CharacteristicDiameter::D32, DistributionBasis::Volume, 1.0, 3.0);
         FAIL() << "expected an InputError";
     } catch (const InputError& error) {
         EXPECT_NE(std::string(error.what()).find("particles.geometric_std"), std::string::npos) << error.what();
     }
-    EXPECT_THROW((void)SizeDistribution::logNormal(64e-6, "d10", "volume", 1.5, 3.0), InputError);
+    // "d10" is no characteristic diameter: not in the name table the config reader parses by (the schema refuses it).
+    EXPECT_FALSE(choiceOf<CharacteristicDiameter>("d10").has_value());
 }
 
 TEST(SizeDistribution, SizeClassesByVolumeAreAllottedToTheirMassFractions) {
     // Sieve fractions by mass of 1.0, 1.5 and 2.0 mm; number fractions n_i ∝ f_i / d_i³.
     const std::vector<double> diameters{1.5e-3, 1.0e-3, 2.0e-3}, fractions{0.5, 0.2, 0.3};
-    const SizeDistribution table = SizeDistribution::classes(diameters, fractions, "volume");
+    const SizeDistribution table = SizeDistribution::classes(diameters, fractions, DistributionBasis::Volume);
     EXPECT_FALSE(table.isMonodisperse());
     EXPECT_EQ(table.smallest(), 1.0e-3);
     EXPECT_EQ(table.largest(), 2.0e-3);
@@ -139,7 +141,7 @@ TEST(SizeDistribution, SizeClassesByVolumeAreAllottedToTheirMassFractions) {
         EXPECT_EQ(d, table.sample(count, 99)) << "an allotment, not a draw: the seed does not change it";
     }
     // By number the fractions are the counts themselves.
-    const SizeDistribution byNumber = SizeDistribution::classes({1e-3, 2e-3}, {0.25, 0.75}, "number");
+    const SizeDistribution byNumber = SizeDistribution::classes({1e-3, 2e-3}, {0.25, 0.75}, DistributionBasis::Number);
     const std::vector<double> d = byNumber.sample(1000, 1);
     EXPECT_EQ(std::count(d.begin(), d.end(), 2e-3), 750);
     EXPECT_NEAR(byNumber.moment(2), 0.25e-6 + 0.75 * 4e-6, 1e-18);
@@ -148,7 +150,7 @@ TEST(SizeDistribution, SizeClassesByVolumeAreAllottedToTheirMassFractions) {
 TEST(SizeDistribution, RefusesSizeClassesNamingTheClass) {
     auto messageOf = [](const std::vector<double>& d, const std::vector<double>& f) {
         try {
-            (void)SizeDistribution::classes(d, f, "volume");
+            (void)SizeDistribution::classes(d, f, DistributionBasis::Volume);
         } catch (const InputError& error) {
             return std::string(error.what());
         }

@@ -46,11 +46,11 @@ inline FrozenBedResult frozenBed(const FrozenBedSpec& spec, dem::ParcelArrays& p
     gasSettings.density = spec.gasDensity;
     gasSettings.viscosity = spec.gasViscosity;
     gasSettings.gravity = mesh::Vec3::Zero();
-    auto inlet = gas::test::boundaryOf("inlet", "velocity_inlet");
+    auto inlet = gas::test::boundaryOf("inlet", BoundaryType::VelocityInlet);
     inlet.normalVelocity = spec.superficialVelocity;
     gas::GasSolver solver = gas::test::makeSolver(
         mesh, gasSettings,
-        {{"inlet", inlet}, {"outlet", gas::test::boundaryOf("outlet", "pressure_outlet")}, {"sides", gas::test::boundaryOf("sides", "slip_wall")}});
+        {{"inlet", inlet}, {"outlet", gas::test::boundaryOf("outlet", BoundaryType::PressureOutlet)}, {"sides", gas::test::boundaryOf("sides", BoundaryType::SlipWall)}});
 
     CouplingSettings settings;
     settings.drag = spec.drag;

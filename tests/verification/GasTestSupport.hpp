@@ -15,7 +15,7 @@ inline std::shared_ptr<const mesh::Mesh> boxMesh(const mesh::BoxSpec& spec) {
     return std::make_shared<const mesh::Mesh>(mesh::buildMesh(mesh::makeBoxMesh(spec)));
 }
 
-inline BoundaryParams boundaryOf(const std::string& name, const std::string& type) {
+inline BoundaryParams boundaryOf(const std::string& name, BoundaryKind type) {
     BoundaryParams b;
     b.name = name;
     b.type = type;

@@ -70,7 +70,7 @@ Settling settlePi(double d0, double l, double dt, int steps) {
     params.particles->diameter = d0;
     params.particles->rotation = false;
     params.coarseGraining.scaleFactor = l;
-    params.coarseGraining.propertyScaling = "pi";
+    params.coarseGraining.propertyScaling = PropertyScaling::Pi;
     params.coupling.drag = "wen_yu";
     const CouplingSettings settings = CouplingSettings::fromParams(params);
     EXPECT_TRUE(settings.piScaling);

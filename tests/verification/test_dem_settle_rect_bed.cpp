@@ -97,7 +97,7 @@ TEST(SettleRectBed, LogNormalBedSettlesWithItsSauterMeanAndTheStepOfItsSmallestP
     const double smallest = 3.0 * sizes.smallest();
     // The step of a monodisperse bed of the smallest primaries (with the case's contact scaling).
     ParticleParams smallestOnly = *params.particles;
-    smallestOnly.sizeDistribution = "monodisperse";
+    smallestOnly.sizeDistribution = SizeDistributionKind::Monodisperse;
     smallestOnly.diameter = sizes.smallest();
     const double expectedDt =
         dem::demTimeStep(smallestOnly, dem::resolveCoarseGraining(smallestOnly, params.coarseGraining), params.time).dt;
@@ -140,7 +140,7 @@ CaseParams classesCase(const std::string& name, const std::string& table, const 
 // The automatic DEM step of a bed of primaries d0 alone at scale factor l (the case's contact scaling).
 double stepOfClass(const CaseParams& params, double d0, double l) {
     ParticleParams alone = *params.particles;
-    alone.sizeDistribution = "monodisperse";
+    alone.sizeDistribution = SizeDistributionKind::Monodisperse;
     alone.sizeClasses.clear();
     alone.diameter = d0;
     CoarseGrainingParams coarse = params.coarseGraining;

@@ -37,12 +37,12 @@ double rayleigh(double d, const ParticleParams& p) {
 TEST(DemTimeStep, AutoIsTwentyPercentOfRayleighOfTheBasisDiameter) {
     CoarseGrainingParams cg;
     cg.scaleFactor = 3;
-    cg.contactScaling = "l2";   // the parcels as large particles: the Rayleigh criterion applies as it is
+    cg.contactScaling = ContactScaling::L2;   // the parcels as large particles: the Rayleigh criterion applies as it is
     const ParticleParams p = glass();
     TimeParams t;
     const DemTimeStep parcel = demTimeStep(p, resolveCoarseGraining(p, cg), t);
     EXPECT_NEAR(parcel.dt, 0.2 * rayleigh(3 * p.diameter, p), 1e-15);
-    cg.timeStepBasis = "particle";
+    cg.timeStepBasis = TimeStepBasis::Particle;
     const DemTimeStep particle = demTimeStep(p, resolveCoarseGraining(p, cg), t);
     EXPECT_NEAR(particle.dt, 0.2 * rayleigh(p.diameter, p), 1e-15);
 }
@@ -91,14 +91,14 @@ TEST(DemTimeStep, L3AutoStepAccountsForTheScaledStiffnessAndDamping) {
     const double s = std::sqrt(150.0);
     EXPECT_NEAR(l3.dt, 0.2 * rayleigh(150 * p.diameter, p) / s * f(s * zeta0) / f(zeta0), 1e-12 * l3.dt);
     EXPECT_NEAR(l3.dt, 3.6e-6, 0.05e-6);   // was 1.8e-4 s, unstable in the scene above ~1.5e-5 s
-    cg.contactScaling = "l2";
+    cg.contactScaling = ContactScaling::L2;
     EXPECT_NEAR(demTimeStep(p, resolveCoarseGraining(p, cg), t).dt, 0.2 * rayleigh(150 * p.diameter, p), 1e-15);
     // The primary's Rayleigh time is shorter still: the particle basis keeps it.
-    cg.contactScaling = "l3";
-    cg.timeStepBasis = "particle";
+    cg.contactScaling = ContactScaling::L3;
+    cg.timeStepBasis = TimeStepBasis::Particle;
     EXPECT_NEAR(demTimeStep(p, resolveCoarseGraining(p, cg), t).dt, 0.2 * rayleigh(p.diameter, p), 1e-15);
     // An explicit step above 0.3 of the scaled Rayleigh time is refused, naming the scaling.
-    cg.timeStepBasis = "parcel";
+    cg.timeStepBasis = TimeStepBasis::Parcel;
     t.demDt = 2e-5;
     EXPECT_THAT([&] { demTimeStep(p, resolveCoarseGraining(p, cg), t); },
                 ::testing::ThrowsMessage<InputError>(HasSubstr("l3-scaled contact")));
@@ -128,9 +128,9 @@ TEST(DemTimeStep, CoarseGrainingRulesAndRefusals) {
     const ParticleParams p = glass();
     CoarseGrainingParams cg;
     cg.scaleFactor = 2;
-    cg.contactScaling = "l2";
+    cg.contactScaling = ContactScaling::L2;
     EXPECT_EQ(resolveCoarseGraining(p, cg).forceExponent, 2.0);
-    cg.contactScaling = "restitution_l3";
+    cg.contactScaling = ContactScaling::RestitutionL3;
     const CoarseGrainingRules lb = resolveCoarseGraining(p, cg);
     EXPECT_EQ(lb.forceExponent, 3.0);
     EXPECT_NEAR(lb.restitution, std::sqrt(1 + (0.97 * 0.97 - 1) * 2 * std::cbrt(1 - cg.parcelVoidage)), 1e-15);
@@ -141,10 +141,10 @@ TEST(DemTimeStep, CoarseGrainingRulesAndRefusals) {
     EXPECT_THAT([&] { resolveCoarseGraining(p, cg); },
                 ::testing::ThrowsMessage<InputError>(StartsWith("coarse_graining.scale_factor:")));
     cg.scaleFactor = 2;
-    cg.contactScaling = "L4";
-    EXPECT_THAT([&] { resolveCoarseGraining(p, cg); },
-                ::testing::ThrowsMessage<InputError>(HasSubstr("valid: l2, l3, restitution, restitution_l3")));
-    cg.contactScaling = "l3";
+    // An unknown scaling no longer reaches the engine (the choice is an enum): its name is not in the table the
+    // config reader parses by, so the schema refuses it (tests/unit/test_config.cpp).
+    EXPECT_FALSE(choiceOf<ContactScaling>("L4").has_value());
+    cg.contactScaling = ContactScaling::L3;
     ParticleParams noRotation = p;
     noRotation.rotation = false;
     noRotation.rollingFriction = 0.01;
@@ -169,7 +169,7 @@ TEST(DemTimeStep, PiScalingCollidesAsParticlesOfTheParcelSizeAndScaledDensity) {
     p.restitution = 0.9;
     CoarseGrainingParams cg;
     cg.scaleFactor = 3.0;
-    cg.propertyScaling = "pi";
+    cg.propertyScaling = PropertyScaling::Pi;
     const CoarseGrainingRules rules = resolveCoarseGraining(p, cg, 1.2);
     EXPECT_TRUE(rules.piScaling);
     EXPECT_DOUBLE_EQ(rules.parcelDensity, 1.2 + (2523.0 - 1.2) / 3.0);
@@ -180,16 +180,14 @@ TEST(DemTimeStep, PiScalingCollidesAsParticlesOfTheParcelSizeAndScaledDensity) {
     EXPECT_NEAR(step.dt, 0.2 * rayleighTime(0.5 * 3.0 * p.diameter, rules.parcelDensity, p.youngsModulus, p.poissonRatio),
                 1e-15);
     EXPECT_THAT([&] { resolveCoarseGraining(p, cg); }, ::testing::ThrowsMessage<InputError>(::testing::HasSubstr("[gas]")));
-    cg.propertyScaling = "psi";
-    EXPECT_THAT([&] { resolveCoarseGraining(p, cg, 1.2); },
-                ::testing::ThrowsMessage<InputError>(::testing::HasSubstr("coarse_graining.property_scaling")));
+    EXPECT_FALSE(choiceOf<PropertyScaling>("psi").has_value());   // refused by the schema, as any unknown name
 }
 
 TEST(DemTimeStep, SizeClassesOfTheirOwnScaleFactorTakeTheShortestClassStepOrAreRefusedWhereNoOneLExists) {
     CaseParams params;
     params.particles = glass();
-    params.particles->sizeDistribution = "classes";
-    params.particles->distributionBasis = "volume";
+    params.particles->sizeDistribution = SizeDistributionKind::Classes;
+    params.particles->distributionBasis = DistributionBasis::Volume;
     params.particles->sizeClasses = {{1.0e-3, 0.3, 6.0}, {2.0e-3, 0.7, std::nullopt}};
     params.particles->diameter = 1.0 / (0.3 / 1.0e-3 + 0.7 / 2.0e-3);
     params.coarseGraining.scaleFactor = 3.0;
@@ -213,11 +211,11 @@ TEST(DemTimeStep, SizeClassesOfTheirOwnScaleFactorTakeTheShortestClassStepOrAreR
     // No single l: Π scaling (one gas viscosity l μ) and the restitution scalings (e_CG of one l) are refused.
     CaseParams pi = params;
     pi.gas = GasParams{};
-    pi.coarseGraining.propertyScaling = "pi";
+    pi.coarseGraining.propertyScaling = PropertyScaling::Pi;
     EXPECT_THAT([&] { (void)DemSettings::fromParams(pi); },
                 ::testing::ThrowsMessage<InputError>(::testing::HasSubstr("particles.size_class.scale_factor")));
     CaseParams lu = params;
-    lu.coarseGraining.contactScaling = "restitution";
+    lu.coarseGraining.contactScaling = ContactScaling::Restitution;
     lu.coarseGraining.parcelVoidage = 0.4;
     EXPECT_THAT([&] { (void)DemSettings::fromParams(lu); },
                 ::testing::ThrowsMessage<InputError>(::testing::HasSubstr("restitution scalings")));

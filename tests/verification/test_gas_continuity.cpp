@@ -41,10 +41,10 @@ RunResult runChannel(mesh::CellType type, TimeScheme timeScheme, int steps, doub
     settings.viscosity = 1e-3;
     settings.timeScheme = timeScheme;
     settings.pressureReduction = pressureReduction;
-    auto inlet = test::boundaryOf("inlet", "velocity_inlet");
+    auto inlet = test::boundaryOf("inlet", BoundaryType::VelocityInlet);
     inlet.velocity = Vector3{0.5, 0.05, 0.0};
-    GasSolver solver = test::makeSolver(mesh, settings, {{"inlet", inlet}, {"outlet", test::boundaryOf("outlet", "pressure_outlet")},
-                                                         {"walls", test::boundaryOf("walls", "wall")}});
+    GasSolver solver = test::makeSolver(mesh, settings, {{"inlet", inlet}, {"outlet", test::boundaryOf("outlet", BoundaryType::PressureOutlet)},
+                                                         {"walls", test::boundaryOf("walls", BoundaryType::Wall)}});
     RunResult result;
     const double dt = 2e-3;
     // A voidage wave as the coupling would deliver it: cell values only, faces interpolated.

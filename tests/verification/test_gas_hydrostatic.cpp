@@ -22,9 +22,9 @@ TEST(GasHydrostatic, AtRestOnJitteredTetsWithNonUniformVoidage) {
     settings.density = 1.2;
     settings.viscosity = 1.8e-5;
     settings.gravity = Vec3(0.0, 0.0, -9.81);
-    auto outlet = test::boundaryOf("outlet", "pressure_outlet");
+    auto outlet = test::boundaryOf("outlet", BoundaryType::PressureOutlet);
     outlet.pressure = 250.0;
-    GasSolver solver = test::makeSolver(mesh, settings, {{"walls", test::boundaryOf("walls", "wall")}, {"outlet", outlet}});
+    GasSolver solver = test::makeSolver(mesh, settings, {{"walls", test::boundaryOf("walls", BoundaryType::Wall)}, {"outlet", outlet}});
     solver.prescribeVoidage([](const Vec3& x) { return 0.45 + 0.5 * x.z() / 0.3 + 0.03 * std::sin(60.0 * x.x()); });
     for (int step = 0; step < 20; ++step) {
         const GasStepReport report = solver.advance(1e-3);
@@ -51,8 +51,8 @@ TEST(GasHydrostatic, AtRestWithModelB) {
     auto mesh = test::boxMesh(spec);
     GasSettings settings;
     settings.model = MomentumModel::B;
-    GasSolver solver = test::makeSolver(mesh, settings, {{"walls", test::boundaryOf("walls", "wall")},
-                                                         {"outlet", test::boundaryOf("outlet", "pressure_outlet")}});
+    GasSolver solver = test::makeSolver(mesh, settings, {{"walls", test::boundaryOf("walls", BoundaryType::Wall)},
+                                                         {"outlet", test::boundaryOf("outlet", BoundaryType::PressureOutlet)}});
     for (int step = 0; step < 5; ++step) solver.advance(1e-3);
     EXPECT_LT(test::maxSpeed(solver.state()), 1e-10);
 }

@@ -65,10 +65,10 @@ TEST(GasLidDrivenCavity, Re100CentreLinesMatchGhia) {
     settings.outerCorrectors = 3;
     settings.velocityRelaxation = 0.7;
     settings.pressureRelaxation = 0.3;
-    auto lidCondition = test::boundaryOf("lid", "velocity_inlet");
+    auto lidCondition = test::boundaryOf("lid", BoundaryType::VelocityInlet);
     lidCondition.velocity = Vector3{lid, 0.0, 0.0};
-    GasSolver solver = test::makeSolver(mesh, settings, {{"lid", lidCondition}, {"walls", test::boundaryOf("walls", "wall")},
-                                                         {"sides", test::boundaryOf("sides", "slip_wall")}});
+    GasSolver solver = test::makeSolver(mesh, settings, {{"lid", lidCondition}, {"walls", test::boundaryOf("walls", BoundaryType::Wall)},
+                                                         {"sides", test::boundaryOf("sides", BoundaryType::SlipWall)}});
     double change = 1.0;
     int steps = 0;
     for (; steps < 1000 && change > 1e-6; ++steps) {

@@ -88,7 +88,7 @@ double steadyError(mesh::CellType type, int n) {
         settings.velocityRelaxation = 0.7;
         settings.pressureRelaxation = 0.3;
     }
-    auto box = test::boundaryOf("box", "velocity_inlet");
+    auto box = test::boundaryOf("box", BoundaryType::VelocityInlet);
     box.velocity = Vector3{0.0, 0.0, 0.0};
     GasSolver solver = test::makeSolver(mesh, settings, {{"box", box}});
     solver.boundary().patches[mesh->findPatch("box")].velocityProfile = velocity;

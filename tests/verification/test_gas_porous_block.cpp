@@ -28,10 +28,10 @@ double blockPressureDrop(mesh::CellType type, double jitter, double& maxRelative
     settings.density = 1.2;
     settings.viscosity = 1.8e-5;
     settings.gravity = Vec3(-9.81, 0.0, 0.0);   // the channel stands upright: flow against gravity
-    auto inlet = test::boundaryOf("inlet", "velocity_inlet");
+    auto inlet = test::boundaryOf("inlet", BoundaryType::VelocityInlet);
     inlet.normalVelocity = superficial;
-    GasSolver solver = test::makeSolver(mesh, settings, {{"inlet", inlet}, {"outlet", test::boundaryOf("outlet", "pressure_outlet")},
-                                                         {"sides", test::boundaryOf("sides", "slip_wall")}});
+    GasSolver solver = test::makeSolver(mesh, settings, {{"inlet", inlet}, {"outlet", test::boundaryOf("outlet", BoundaryType::PressureOutlet)},
+                                                         {"sides", test::boundaryOf("sides", BoundaryType::SlipWall)}});
     solver.prescribeVoidage([&](const Vec3&) { return eps; });
     solver.setVelocity([&](const Vec3&) { return Vec3(superficial / eps, 0.0, 0.0); });
     GasState& state = solver.state();

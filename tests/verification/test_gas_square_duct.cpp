@@ -45,10 +45,10 @@ TEST(GasSquareDuct, CentreLineVelocityMatchesSeriesSolution) {
     settings.outerCorrectors = 3;
     settings.velocityRelaxation = 0.7;
     settings.pressureRelaxation = 0.3;
-    auto inlet = test::boundaryOf("inlet", "velocity_inlet");
+    auto inlet = test::boundaryOf("inlet", BoundaryType::VelocityInlet);
     inlet.normalVelocity = 1.0;
-    GasSolver solver = test::makeSolver(mesh, settings, {{"inlet", inlet}, {"outlet", test::boundaryOf("outlet", "pressure_outlet")},
-                                                         {"walls", test::boundaryOf("walls", "wall")}});
+    GasSolver solver = test::makeSolver(mesh, settings, {{"inlet", inlet}, {"outlet", test::boundaryOf("outlet", BoundaryType::PressureOutlet)},
+                                                         {"walls", test::boundaryOf("walls", BoundaryType::Wall)}});
     solver.setVelocity([](const Vec3&) { return Vec3(0, 0, 1.0); });
     double change = 1.0;
     int steps = 0;

@@ -91,13 +91,13 @@ ChannelResult runChannel(double reynolds, int cellsAcross) {
     settings.turbulenceIntensity = 0.05;
     settings.turbulenceLengthScale = 0.28 * h;   // 0.07 of the hydraulic diameter 4 h
     settings.pressureSolver.tolerance = 1e-8;
-    auto inlet = test::boundaryOf("inlet", "velocity_inlet");
+    auto inlet = test::boundaryOf("inlet", BoundaryType::VelocityInlet);
     inlet.normalVelocity = bulk;
     GasSolver solver = test::makeSolver(mesh, settings,
-                                        {{"inlet", inlet}, {"outlet", test::boundaryOf("outlet", "pressure_outlet")},
-                                         {"wall", test::boundaryOf("wall", "wall")},
-                                         {"centre", test::boundaryOf("centre", "slip_wall")},
-                                         {"sides", test::boundaryOf("sides", "slip_wall")}});
+                                        {{"inlet", inlet}, {"outlet", test::boundaryOf("outlet", BoundaryType::PressureOutlet)},
+                                         {"wall", test::boundaryOf("wall", BoundaryType::Wall)},
+                                         {"centre", test::boundaryOf("centre", BoundaryType::SlipWall)},
+                                         {"sides", test::boundaryOf("sides", BoundaryType::SlipWall)}});
     solver.setVelocity([&](const Vec3&) { return Vec3(bulk, 0, 0); });
     // No periodic boundaries: the inlet takes the profile (u, k, e) of the column at x = 16.5 h of the
     // previous step (the recycling of Lund, Wu & Squires 1998, here of a steady profile), with u scaled to

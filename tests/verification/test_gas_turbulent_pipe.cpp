@@ -104,11 +104,11 @@ PipeResult runPipe(double reynolds, double radialCell) {
     settings.turbulenceIntensity = 0.05;
     settings.turbulenceLengthScale = 0.07 * diameter;
     settings.pressureSolver.tolerance = 1e-8;
-    auto inlet = test::boundaryOf("inlet", "velocity_inlet");
+    auto inlet = test::boundaryOf("inlet", BoundaryType::VelocityInlet);
     inlet.normalVelocity = bulk;
     GasSolver solver = test::makeSolver(mesh, settings,
-                                        {{"inlet", inlet}, {"outlet", test::boundaryOf("outlet", "pressure_outlet")},
-                                         {"wall", test::boundaryOf("wall", "wall")}});
+                                        {{"inlet", inlet}, {"outlet", test::boundaryOf("outlet", BoundaryType::PressureOutlet)},
+                                         {"wall", test::boundaryOf("wall", BoundaryType::Wall)}});
     solver.setVelocity([&](const Vec3&) { return Vec3(bulk, 0, 0); });
     auto layerCells = [&](double xCentre) {
         std::vector<mesh::Index> cells;
