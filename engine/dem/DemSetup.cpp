@@ -145,13 +145,7 @@ DemSystem& demSystemOf(const CaseParams& params, graph::SimulationState& state) 
     // is an array of its own in coupled runs.
     state.parcelPositions = [&dem] { return flat(dem.parcels.position); };
     auto contactForce = std::make_shared<std::vector<double>>();
-    graph::FieldSpec contact;
-    contact.name = "dem.contact_force";
-    contact.owner = "dem";
-    contact.location = graph::Location::Parcel;
-    contact.outputName = "contact_force";
-    contact.unit = "N";
-    state.fields.declareDerived(std::move(contact), 3, [&dem, contactForce] {
+    state.fields.declareDerived(graph::fieldSpec("dem.contact_force", "dem", graph::Location::Parcel, "N", "contact_force"), 3, [&dem, contactForce] {
         const Vec3 g = dem.settings().gravity;
         contactForce->resize(3 * dem.parcels.size());
         for (std::size_t i = 0; i < dem.parcels.size(); ++i) {

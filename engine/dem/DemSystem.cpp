@@ -277,13 +277,7 @@ void DemSystem::resizePairs(std::size_t n) {
 namespace {
 template <class T>
 void adoptPairColumn(graph::FieldStore& store, std::vector<T>& column, const char* name, const char* unit) {
-    graph::FieldSpec spec;
-    spec.name = name;
-    spec.owner = "dem";
-    spec.location = graph::Location::ContactPair;
-    spec.checkpointed = true;
-    spec.unit = unit;
-    store.adopt<T>(std::move(spec), column);
+    store.adopt<T>(graph::fieldSpec(name, "dem", graph::Location::ContactPair, unit, "", true), column);
 }
 } // namespace
 

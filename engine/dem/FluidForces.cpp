@@ -10,14 +10,7 @@ namespace {
 template <class T>
 void adoptColumn(graph::FieldStore& store, std::vector<T>& column, const char* name, const char* output, const char* unit,
                  T initial) {
-    graph::FieldSpec spec;
-    spec.name = name;
-    spec.owner = "coupling";
-    spec.location = graph::Location::Parcel;
-    spec.outputName = output;
-    spec.checkpointed = true;
-    spec.unit = unit;
-    store.adopt<T>(std::move(spec), column, initial);
+    store.adopt<T>(graph::fieldSpec(name, "coupling", graph::Location::Parcel, unit, output, true), column, initial);
 }
 } // namespace
 

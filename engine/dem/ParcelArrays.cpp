@@ -6,14 +6,8 @@ namespace {
 template <class T>
 int adopt(graph::FieldStore& store, std::vector<T>& column, const char* name, const char* output, const char* unit,
           T initial = T{}) {
-    graph::FieldSpec spec;
-    spec.name = name;
-    spec.owner = "dem";
-    spec.location = graph::Location::Parcel;
-    spec.outputName = output;
-    spec.checkpointed = true;   // every core column is carried across steps
-    spec.unit = unit;
-    return store.adopt<T>(std::move(spec), column, initial).id();
+    // Every core column is carried across steps.
+    return store.adopt<T>(graph::fieldSpec(name, "dem", graph::Location::Parcel, unit, output, true), column, initial).id();
 }
 } // namespace
 
@@ -42,13 +36,7 @@ ParcelArrays::ParcelArrays(std::unique_ptr<graph::FieldStore> own, graph::FieldS
     }
     // Derived for output: the diameter from the radius.
     auto diameter = std::make_shared<std::vector<double>>();
-    graph::FieldSpec spec;
-    spec.name = "dem.diameter";
-    spec.owner = "dem";
-    spec.location = graph::Location::Parcel;
-    spec.outputName = "diameter";
-    spec.unit = "m";
-    store.declareDerived(std::move(spec), 1, [radii = radiusOut_, diameter] {
+    store.declareDerived(graph::fieldSpec("dem.diameter", "dem", graph::Location::Parcel, "m", "diameter"), 1, [radii = radiusOut_, diameter] {
         const std::vector<double>& r = **radii;
         diameter->resize(r.size());
         for (std::size_t i = 0; i < diameter->size(); ++i) (*diameter)[i] = 2.0 * r[i];

@@ -67,14 +67,8 @@ std::vector<graph::Task> makeGasTasks(const CaseParams& params, graph::Simulatio
             params.gas->dt * kInletCourantLimit / inlet.value));
     const long nCells = gas.pressure.size();
     // Output: the gas fields with a VTK name (GasState.cpp) and the static pressure p = p_rgh + rho g . x.
-    graph::FieldSpec staticPressure;
-    staticPressure.name = "gas.static_pressure";
-    staticPressure.owner = "gas";
-    staticPressure.location = graph::Location::Cell;
-    staticPressure.outputName = "pressure";
-    staticPressure.unit = "Pa";
     auto pressureOut = std::make_shared<ScalarField>();
-    state.fields.declareDerived(std::move(staticPressure), 1, [&run, pressureOut] {
+    state.fields.declareDerived(graph::fieldSpec("gas.static_pressure", "gas", graph::Location::Cell, "Pa", "pressure"), 1, [&run, pressureOut] {
         *pressureOut = run.solver.staticPressure();
         return std::span<const double>(pressureOut->data(), static_cast<std::size_t>(pressureOut->size()));
     });

@@ -47,6 +47,19 @@ struct FieldSpec {
     std::string unit;            // SI unit of one component, for `cgdem graph --fields`
 };
 
+// The spec of a field in one line (the flags a declaration most often sets).
+inline FieldSpec fieldSpec(std::string name, std::string owner, Location location, std::string unit,
+                           std::string outputName = "", bool checkpointed = false) {
+    FieldSpec spec;
+    spec.name = std::move(name);
+    spec.owner = std::move(owner);
+    spec.location = location;
+    spec.unit = std::move(unit);
+    spec.outputName = std::move(outputName);
+    spec.checkpointed = checkpointed;
+    return spec;
+}
+
 class FieldAccessError : public std::logic_error {
 public:
     using std::logic_error::logic_error;
