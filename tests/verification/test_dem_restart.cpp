@@ -25,6 +25,7 @@
 #include "io/SummaryJson.hpp"
 #include "mesh/InputError.hpp"
 #include "CgdemProcess.hpp"
+#include "RunFolder.hpp"
 
 using namespace cgdem;
 namespace fs = std::filesystem;
@@ -47,15 +48,7 @@ fs::path writeCase(const fs::path& folder) {
     return folder;
 }
 
-io::RunResult run(const fs::path& folder, const fs::path& out, double end, const fs::path& restart = {}) {
-    io::RunOptions options;
-    options.quiet = true;
-    options.threads = 2;
-    options.outDir = out;
-    options.endTime = end;
-    options.restartFrom = restart;
-    return io::runCase(io::loadConfig(folder), options);
-}
+using cgdem::test::runFolder;
 
 } // namespace
 
@@ -64,11 +57,11 @@ TEST(DemRestart, ContinuesBitwiseIdentically) {
     const fs::path whole = folder / "whole", split = folder / "split";
     fs::remove_all(whole);
     fs::remove_all(split);
-    const io::RunResult a = run(folder, whole, kEnd);
-    const io::RunResult first = run(folder, split, 0.5 * kEnd);
+    const io::RunResult a = runFolder(folder, whole, kEnd);
+    const io::RunResult first = runFolder(folder, split, 0.5 * kEnd);
     ASSERT_EQ(first.steps, 100);
     ASSERT_FALSE(first.lastCheckpoint.empty());
-    const io::RunResult second = run(folder, split, kEnd, first.lastCheckpoint);
+    const io::RunResult second = runFolder(folder, split, kEnd, first.lastCheckpoint);
     EXPECT_EQ(second.restartStep, 100);
     EXPECT_EQ(second.steps, 200);
     EXPECT_EQ(a.steps, 200);
@@ -110,13 +103,13 @@ TEST(DemRestart, ContinuesAfterParcelsLeftInTheCheckpointStep) {
     const fs::path whole = folder / "whole", split = folder / "split";
     fs::remove_all(whole);
     fs::remove_all(split);
-    const io::RunResult a = run(folder, whole, 0.1);
-    const io::RunResult first = run(folder, split, 0.05);
+    const io::RunResult a = runFolder(folder, whole, 0.1);
+    const io::RunResult first = runFolder(folder, split, 0.05);
     ASSERT_FALSE(first.lastCheckpoint.empty());
     const auto atHalf = io::SummaryJson::read(split / "summary.json");
     const long exitedAtHalf = atHalf.at("conservation.parcels_exited").get<long>();
     ASSERT_GT(exitedAtHalf, 0) << "the bed must be draining through the floor at the checkpoint";
-    const io::RunResult second = run(folder, split, 0.1, first.lastCheckpoint);
+    const io::RunResult second = runFolder(folder, split, 0.1, first.lastCheckpoint);
     EXPECT_EQ(second.restartStep, first.steps);
     const auto sWhole = io::SummaryJson::read(whole / "summary.json"), sSplit = io::SummaryJson::read(split / "summary.json");
     EXPECT_GT(sWhole.at("conservation.parcels_exited").get<long>(), exitedAtHalf);
@@ -131,7 +124,7 @@ TEST(DemRestart, CheckpointCarriesContactHistory) {
     // parcels and at walls. Restoring it into a fresh state and saving again gives the same bytes.
     const fs::path folder = writeCase(cgdem::test::testFolder() / "history");
     fs::remove_all(folder / "out");
-    const io::RunResult result = run(folder, folder / "out", 0.5 * kEnd);
+    const io::RunResult result = runFolder(folder, folder / "out", 0.5 * kEnd);
     const CaseParams params = io::loadConfig(folder);
     graph::Simulation simulation(params, io::loadCaseMesh(params));
     auto& state = simulation.state();

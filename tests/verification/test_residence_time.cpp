@@ -6,6 +6,7 @@
 //    is exact for a constant force, the sub-step quadrature is the only error);
 //  * the column is checkpointed: a restarted run continues it bitwise;
 //  * the section without [particles] is refused, naming it and its effect.
+#include "RunFolder.hpp"
 #include "TestFolder.hpp"
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -97,17 +98,8 @@ TEST(ResidenceTime, ARestartContinuesTheColumnBitwise) {
                                       "[particles]\ndensity = 2500\ndiameter = 0.004\ncount = 300\ncount_of = \"parcels\"\n"
                                       "fill = \"box [0.002,0.002,0.002] [0.048,0.048,0.1]\"\n",
                                       "box [0, 0, 0] [0.05, 0.05, 0.03]", 9.81);
-    auto run = [&](const fs::path& out, double end, const fs::path& restart) {
-        io::RunOptions options;
-        options.quiet = true;
-        options.threads = 2;
-        options.outDir = out;
-        options.endTime = end;
-        options.restartFrom = restart;
-        CaseParams params = io::loadConfig(folder);
-        params.output.checkpointInterval = 0.05;
-        return io::runCase(params, options);
-    };
+    // Every run ends with a checkpoint, which the split run restarts from.
+    auto run = [&](const fs::path& out, double end, const fs::path& restart) { return cgdem::test::runFolder(folder, out, end, restart); };
     fs::remove_all(folder / "whole");
     fs::remove_all(folder / "split");
     run(folder / "whole", 0.1, {});
