@@ -109,13 +109,11 @@ struct Column final : ColumnBase {
     }
 };
 
-// A field that is one Eigen object: rows are the entries (cells or faces), columns the components.
+// A field that is one Eigen object of its owner: rows are the entries (cells or faces), columns the components.
 template <class T>
 struct ObjectColumn final : ColumnBase {
-    T owned;      // the storage of a declared field; an adopted one lives with its owner
-    T* storage;
+    T* storage;   // the owner's object
     long extent;   // the declared number of entries, which a checkpoint must hold; declared empty: sized on demand (the owner checks)
-    explicit ObjectColumn(T initial) : owned(std::move(initial)), storage(&owned), extent(static_cast<long>(owned.rows())) {}
     explicit ObjectColumn(T* external) : storage(external), extent(static_cast<long>(external->rows())) {}
     T& value() const { return *storage; }
     void rebind(void* external) override { storage = static_cast<T*>(external); }
@@ -195,15 +193,6 @@ CGDEM_FIELD_TYPE(std::uint16_t)
 CGDEM_FIELD_TYPE(std::uint32_t)
 CGDEM_FIELD_TYPE(std::uint8_t)
 #undef CGDEM_FIELD_TYPE
-
-template <class T>
-std::unique_ptr<detail::ColumnBase> FieldStore::makeObject(T initial, void** value) {
-    auto column = std::make_unique<detail::ObjectColumn<T>>(std::move(initial));
-    *value = column->storage;
-    return column;
-}
-template std::unique_ptr<detail::ColumnBase> FieldStore::makeObject<CellScalars>(CellScalars, void**);
-template std::unique_ptr<detail::ColumnBase> FieldStore::makeObject<CellVectors>(CellVectors, void**);
 
 template <class T>
 std::unique_ptr<detail::ColumnBase> FieldStore::adoptObject(T& external) {

@@ -1,8 +1,8 @@
 #pragma once
 // The field store: the quantities of a run that live on mesh entities or parcels, each declared once by the
-// effect that owns it, with where it lives and what it is for (FieldSpec), and owned here (Uintah's
-// DataWarehouse, AMReX's particle containers with runtime components). Because every parcel column lives in
-// one table, insertion, removal and the spatial sort move all of them together: no effect keeps its own
+// effect that owns it, with where it lives and what it is for (FieldSpec); held by the store (declare) or
+// kept as a member of its owner and adopted (Uintah's DataWarehouse, AMReX's particle containers with
+// runtime components). Because every parcel column is in one table, insertion, removal and the spatial sort move all of them together: no effect keeps its own
 // per-parcel vectors aligned by hand. Output, checkpoints and memory reporting iterate over the fields'
 // flags instead of per-subsystem registration lists.
 //
@@ -100,7 +100,7 @@ template <> struct ElementTraits<std::uint8_t> { static constexpr int components
 template <class T>
 struct Column;   // FieldStore.cpp instantiates the supported element types
 template <class T>
-struct ObjectColumn;   // a field held as one object: Eigen::VectorXd and n x 3 column-major matrices (cell fields)
+struct ObjectColumn;   // an adopted object: Eigen::VectorXd and n x 3 column-major matrices (cell fields)
 } // namespace detail
 
 using CellScalars = Eigen::VectorXd;                        // one value per cell (or face)
@@ -175,9 +175,6 @@ public:
     template <class T>
     Value<T> adoptValue(FieldSpec spec, T& object);
     void rebind(int id, void* storage);
-    // Declares a field held as one object (CellScalars or CellVectors of `initial`'s size); not at Parcel.
-    template <class T>
-    Value<T> declareValue(FieldSpec spec, T initial);
     // The handles of a field another effect declared, by name: std::logic_error naming the field when it is
     // absent or of another type. Resolve once, when the tasks are made or at their first run (an effect
     // built before the owner: FieldRef).
@@ -258,8 +255,6 @@ private:
     template <class T>
     std::unique_ptr<detail::ColumnBase> makeColumn(std::size_t size, T initial, void** values);
     template <class T>
-    std::unique_ptr<detail::ColumnBase> makeObject(T initial, void** value);
-    template <class T>
     std::unique_ptr<detail::ColumnBase> adoptColumn(std::vector<T>& external, T initial);
     template <class T>
     std::unique_ptr<detail::ColumnBase> adoptObject(T& external);
@@ -333,18 +328,6 @@ Value<T> FieldStore::adoptValue(FieldSpec spec, T& object) {
     entry.values = &object;
     const int id = add(std::move(entry));
     return Value<T>(this, id, &object);
-}
-
-template <class T>
-Value<T> FieldStore::declareValue(FieldSpec spec, T initial) {
-    if (spec.location == Location::Parcel) throw std::logic_error("field store: a parcel field is a column, not an object: " + spec.name);
-    Entry entry;
-    entry.spec = std::move(spec);
-    entry.type = &typeid(T);
-    entry.column = makeObject<T>(std::move(initial), &entry.values);
-    auto* value = static_cast<T*>(entry.values);
-    const int id = add(std::move(entry));
-    return Value<T>(this, id, value);
 }
 
 template <class T>
